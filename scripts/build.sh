@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Configures and builds one flavour into build/<flavour>.
+#   scripts/build.sh release [targets...]   optimised, everything
+#   scripts/build.sh asan                   ASan+UBSan, libraries and tests only
+#   scripts/build.sh tsan                   ThreadSanitizer, libraries and tests only
+#   scripts/build.sh fuzz                   clang + libFuzzer targets
+set -euo pipefail
+cd "$(dirname "$0")/.."
+flavour=${1:-release}
+shift || true
+
+common=(-G Ninja -DTT_WERROR="${TT_WERROR:-OFF}")
+case "$flavour" in
+  release) args=(-DCMAKE_BUILD_TYPE=Release) ;;
+  asan) args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DTT_SANITIZE=ON -DTT_BUILD_BENCH=OFF -DTT_BUILD_TOOLS=OFF) ;;
+  tsan) args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DTT_TSAN=ON -DTT_BUILD_BENCH=OFF -DTT_BUILD_TOOLS=OFF) ;;
+  fuzz) args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+              -DTT_FUZZ=ON -DTT_BUILD_BENCH=OFF -DTT_BUILD_TOOLS=OFF) ;;
+  *) echo "build.sh: unknown flavour '$flavour' (release, asan, tsan, fuzz)" >&2; exit 2 ;;
+esac
+
+cmake -S . -B "build/$flavour" "${common[@]}" "${args[@]}" >/dev/null
+jobs=${TT_JOBS:-$(nproc)}
+if [ $# -gt 0 ]; then
+  cmake --build "build/$flavour" -j "$jobs" --target "$@"
+else
+  cmake --build "build/$flavour" -j "$jobs"
+fi

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is needed, builds, and runs every
+# test (unit, integration, two-host namespaces, vcan under user-mode Linux),
+# the unit tests again under ASan+UBSan, the format check, and the fuzzers for
+# a bounded time. Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+stage() { printf '\n==== %s (%ds elapsed)\n' "$1" $(( $(date +%s) - start )); }
+
+stage "dependencies"
+scripts/install_deps.sh
+
+# Warnings are errors in CI; locally too, so nobody is surprised there.
+export TT_WERROR=${TT_WERROR:-ON}
+
+stage "format check"
+scripts/format.sh --check
+
+stage "release build"
+scripts/build.sh release
+stage "tests (release)"
+ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
+
+stage "sanitizer build (ASan+UBSan)"
+scripts/build.sh asan
+stage "unit tests (ASan+UBSan)"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit --timeout 600
+
+if [ -d tests/fuzz ] && [ -f tests/fuzz/CMakeLists.txt ]; then
+  stage "fuzzers"
+  scripts/build.sh fuzz
+  scripts/run_fuzzers.sh build/fuzz "${TT_FUZZ_SECONDS:-60}"
+fi
+
+stage "all tests passed"
