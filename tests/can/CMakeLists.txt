@@ -1,0 +1,2 @@
+# CAN bus, CANopen master and servo loop tests.
+tt_test(tt_can_tests SOURCES sim_bus_test.cpp DEPS tt_can)
