@@ -1,2 +1,2 @@
 # CAN bus, CANopen master and servo loop tests.
-tt_test(tt_can_tests SOURCES sim_bus_test.cpp DEPS tt_can)
+tt_test(tt_can_tests SOURCES sim_bus_test.cpp candump_log_test.cpp socketcan_bus_test.cpp DEPS tt_can)
