@@ -1,0 +1,41 @@
+// Table bounce: the paper's linear model v+ = K v- + b (per axis), and a
+// spin-aware impulse model (restitution plus Coulomb friction at the contact
+// point, limited by rolling; hollow sphere I = 2/3 m r^2).
+#pragma once
+
+#include "tt/ball/state.hpp"
+
+namespace tt::ball {
+
+/// Paper section 4.3: v+ = diag(K) v- + b, spin left unchanged.
+struct LinearBounce {
+  Vec3 k{0.68, 0.72, -0.88};  ///< MPI: tangential 0.68 (x), 0.72 (y), restitution 0.88
+  Vec3 b{0.0, 0.0, 0.0};      ///< m/s
+};
+
+/// Impulse model with normal restitution and tangential friction.
+struct ImpactParams {
+  double restitution = 0.88;  ///< normal coefficient of restitution
+  double friction = 0.25;     ///< Coulomb coefficient between ball and surface
+};
+
+/// Applies an impact of the ball on a surface with unit normal n (pointing
+/// toward the ball) moving with velocity `surface_velocity`. Sliding friction
+/// acts against the slip of the contact point until the ball rolls; the
+/// change of spin follows from the same tangential impulse. Works for the
+/// table (surface velocity 0, n = +z) and for the racket.
+void applyImpact(const ImpactParams& p, double ball_radius, const Vec3& n,
+                 const Vec3& surface_velocity, Vec3& velocity, Vec3& spin) noexcept;
+
+enum class BounceKind { kLinear, kSpin };
+
+struct TableBounceModel {
+  BounceKind kind = BounceKind::kLinear;
+  LinearBounce linear{};
+  ImpactParams spin{};
+
+  /// Replaces the ball's velocity (and spin) by the after-bounce values.
+  void apply(BallState& s, double ball_radius) const noexcept;
+};
+
+}  // namespace tt::ball

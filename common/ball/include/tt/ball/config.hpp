@@ -1,0 +1,45 @@
+// Loading config/ball.yaml: flight, bounce, racket, serve and estimator
+// settings (the estimator's are plain numbers here so one file and one
+// finish() check cover all ball physics).
+#pragma once
+
+#include <string>
+
+#include "tt/ball/racket_model.hpp"
+#include "tt/ball/serve.hpp"
+#include "tt/ball/trajectory.hpp"
+
+namespace tt::config {
+class Reader;
+}
+
+namespace tt::ball {
+
+/// Settings of the motion node's ball estimator (motion_node/estimation).
+struct EstimatorSettings {
+  double measurement_sigma_m = 0.005;   ///< position noise of one observation
+  double accel_noise = 2.0;             ///< process noise, m/s^2 / sqrt(Hz)
+  double bounce_velocity_sigma = 0.15;  ///< velocity uncertainty added at a bounce, m/s
+  double gate_chi2 = 16.27;             ///< innovation gate (3 dof, 99.9 %)
+  int max_consecutive_rejections = 3;   ///< then restart the track
+  double init_velocity_sigma = 3.0;     ///< m/s, at track start
+  double max_gap_s = 0.1;               ///< restart when observations stop longer
+  double stroke_plane_x = 1.25;
+  double prediction_horizon_s = 2.0;
+};
+
+struct BallConfig {
+  BallModel model{};
+  RacketParams racket{};
+  ServeRange serve{};
+  EstimatorSettings estimator{};
+};
+
+/// Reads the sections of `root` (a reader of ball.yaml's root); throws
+/// tt::config::ConfigError naming file, key and value.
+BallConfig readBallConfig(const tt::config::Reader& root);
+
+/// Loads the file, reads it and rejects unknown keys.
+BallConfig loadBallConfig(const std::string& path);
+
+}  // namespace tt::ball
