@@ -1,0 +1,59 @@
+# The robot as three containers on this host's SocketCAN interface vcan0:
+# drive_emulator (seven CiA 402 drives), motion_node (CANopen master and the
+# link consumer) and vision_node (synthetic stereo cameras, link producer).
+#
+# Host preparation (once per boot; docs/docker.md):
+#   sudo modprobe vcan
+#   sudo ip link add dev vcan0 type vcan
+#   sudo ip link set up vcan0
+#
+# Every service uses network_mode: host. A CAN interface belongs to one network
+# namespace and cannot be attached to a bridge network; sharing the host's
+# namespace is what lets the containers open vcan0 (AF_CAN raw sockets need no
+# extra capability). The link between the nodes then runs over the host's
+# loopback on the port of config/link.yaml, exactly as two processes would.
+#
+#   docker compose -f docker/compose.yaml up --build     (or docker-compose)
+#   docker/integration_test.sh                            (up, check, down)
+#
+# TT_CAN_IFACE selects another interface (e.g. can0 on a real bus).
+
+x-node: &node
+  network_mode: host
+  restart: "no"
+  init: true
+  # Bounded logs; the integration test reads them with `logs`.
+  logging:
+    driver: json-file
+    options:
+      max-size: "10m"
+      max-file: "2"
+
+services:
+  drive_emulator:
+    <<: *node
+    image: tt/drive_emulator:latest
+    build:
+      context: ..
+      dockerfile: docker/drive_emulator.Dockerfile
+    command: ["--can", "${TT_CAN_IFACE:-vcan0}", "--config", "config/drives.yaml"]
+
+  motion_node:
+    <<: *node
+    image: tt/motion_node:latest
+    build:
+      context: ..
+      dockerfile: docker/motion_node.Dockerfile
+    depends_on:
+      - drive_emulator
+    command: ["--config", "config/motion.yaml", "--can", "${TT_CAN_IFACE:-vcan0}"]
+
+  vision_node:
+    <<: *node
+    image: tt/vision_node:latest
+    build:
+      context: ..
+      dockerfile: docker/vision_node.Dockerfile
+    depends_on:
+      - motion_node
+    command: ["--config", "config/vision.yaml"]
