@@ -1,0 +1,548 @@
+#include "tt/link/consumer.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
+#include <chrono>
+#include <cstring>
+#include <future>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "frame_sender.hpp"
+#include "tt/core/log.hpp"
+#include "tt/v1/link.pb.h"
+#include "tt/wire/clock_sync.hpp"
+
+namespace tt::link {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+constexpr std::size_t kReadChunk = 64 * 1024;
+constexpr std::size_t kSessionSendBuffer = 64 * 1024;  // pings, heartbeats, hello only
+constexpr std::size_t kPingSlots = 64;
+std::chrono::nanoseconds chrono(Nanos t) {
+  return std::chrono::nanoseconds(t);
+}
+
+std::string endpointText(const tcp::endpoint& e) {
+  return e.address().to_string() + ":" + std::to_string(e.port());
+}
+
+std::optional<std::uint32_t> ipv4Of(const asio::ip::address& a) {
+  if (a.is_v4()) return a.to_v4().to_uint();
+  if (a.is_v6() && a.to_v6().is_v4_mapped()) {
+    return asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6()).to_uint();
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+struct Consumer::Impl {
+  struct Session {
+    Session(Impl& owner, tcp::socket s, std::uint32_t session_id)
+        : impl(owner),
+          id(session_id),
+          socket(std::move(s)),
+          timer(owner.io),
+          sync_timer(owner.io),
+          decoder(owner.config.max_frame_bytes),
+          read_buffer(kReadChunk),
+          scratch(owner.config.max_frame_bytes + wire::kMaxLengthPrefixBytes),
+          sender(owner.io, kSessionSendBuffer, [this](const boost::system::error_code& ec) {
+            impl.close(*this, "write failed: " + ec.message(), nullptr);
+          }) {}
+
+    Impl& impl;
+    std::uint32_t id;
+    tcp::socket socket;
+    asio::steady_timer timer;       // heartbeats + dead-peer watchdog
+    asio::steady_timer sync_timer;  // periodic pings
+    wire::FrameDecoder decoder;
+    std::vector<std::uint8_t> read_buffer;
+    std::vector<std::uint8_t> scratch;
+    detail::FrameSender sender;
+    tt::v1::Envelope incoming;
+    tt::v1::Envelope outgoing;
+    wire::ConsumerProtocol protocol;
+    wire::ClockOffsetEstimator estimator;
+    std::array<Nanos, kPingSlots> ping_t1{};
+    std::uint64_t next_ping_id = 1;
+    std::size_t handshake_pongs = 0;
+    std::string address;
+    std::array<char, kMaxNodeNameBytes + 1> name{};
+    LinkState state = LinkState::kHandshake;
+    bool closed = false;
+    std::chrono::steady_clock::time_point last_receive{};
+    wire::Observation last{};  // last accepted, sender clock
+    bool have_last = false;
+    std::uint64_t delivered = 0;
+  };
+
+  Impl(ConsumerConfig c, const Clock& clk)
+      : config(std::move(c)),
+        clock(clk),
+        acceptor(io),
+        mailbox(config.mailbox_capacity),
+        drop_log(config.log_interval),
+        refuse_log(config.log_interval) {}
+
+  // --- io thread ---------------------------------------------------------
+  void accept() {
+    acceptor.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+      if (stopping) return;
+      if (!ec) onAccept(std::move(socket));
+      if (ec && ec != asio::error::operation_aborted) {
+        spdlog::warn("link: accept failed: {}", ec.message());
+      }
+      accept();
+    });
+  }
+
+  void refuse(tcp::socket& socket, tt::v1::Error::Code code, const std::string& why) {
+    tt::v1::Envelope env;
+    env.mutable_error()->set_code(code);
+    env.mutable_error()->set_message(why);
+    std::vector<std::uint8_t> frame;
+    boost::system::error_code ignored;
+    if (wire::appendFrame(env, frame)) asio::write(socket, asio::buffer(frame), ignored);
+    socket.shutdown(tcp::socket::shutdown_both, ignored);
+    socket.close(ignored);
+  }
+
+  void onAccept(tcp::socket socket) {
+    boost::system::error_code ec;
+    const auto remote = socket.remote_endpoint(ec);
+    if (ec) return;
+    const std::string address = endpointText(remote);
+    const auto v4 = ipv4Of(remote.address());
+    bool allowed = false;
+    if (v4) {
+      for (const auto& net : config.allowlist) allowed = allowed || net.contains(*v4);
+    }
+    if (!allowed) {
+      ++refused_allowlist;
+      if (refuse_log.allow(clock.now())) {
+        spdlog::warn("link: refused connection from {}: not in the allowlist ({} more folded)",
+                     address, refuse_log.suppressed());
+      }
+      refuse(socket, tt::v1::Error::CODE_NOT_ALLOWED,
+             "consumer '" + config.node_name + "' refuses " + address + ": not in its allowlist");
+      return;
+    }
+    if (sessions.size() >= config.max_producers) {
+      ++refused_too_many;
+      spdlog::warn("link: refused {}: already {} producers (max_producers)", address,
+                   sessions.size());
+      refuse(socket, tt::v1::Error::CODE_TOO_MANY_PRODUCERS,
+             "consumer '" + config.node_name + "' has its maximum of " +
+                 std::to_string(config.max_producers) + " producers");
+      return;
+    }
+    ++connections_accepted;
+    socket.set_option(tcp::no_delay(true), ec);
+    const auto id = ++next_session_id;
+    auto session = std::make_shared<Session>(*this, std::move(socket), id);
+    session->address = address;
+    session->last_receive = std::chrono::steady_clock::now();
+    session->sender.attach(&session->socket);
+    sessions[id] = session;
+    spdlog::info("link: producer connected from {} (connection {})", address, id);
+    read(session);
+    tick(session);
+  }
+
+  void read(const std::shared_ptr<Session>& s) {
+    s->socket.async_read_some(
+        asio::buffer(s->read_buffer),
+        [this, s](const boost::system::error_code& ec, std::size_t n) {
+          if (s->closed) return;
+          if (ec) {
+            if (ec == asio::error::eof || ec == asio::error::connection_reset) {
+              ++closed_by_peer;
+              close(*s, "closed by the producer", nullptr);
+            } else {
+              close(*s, "read failed: " + ec.message(), nullptr);
+            }
+            return;
+          }
+          const Nanos received = clock.now();
+          s->last_receive = std::chrono::steady_clock::now();
+          std::span<const std::uint8_t> input(s->read_buffer.data(), n);
+          std::span<const std::uint8_t> payload;
+          while (!s->closed) {
+            const auto status = s->decoder.next(input, payload);
+            if (status == wire::DecodeStatus::kNeedMore) break;
+            if (status != wire::DecodeStatus::kFrame) {
+              ++framing_errors;
+              ++closed_protocol;
+              close(*s, wire::toString(status), nullptr);
+              return;
+            }
+            ++frames_received;
+            handleFrame(*s, payload, received);
+          }
+          if (!s->closed) read(s);
+        });
+  }
+
+  void handleFrame(Session& s, std::span<const std::uint8_t> payload, Nanos received) {
+    if (!s.incoming.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      violation(s, wire::Verdict::kUnparseable);
+      return;
+    }
+    const auto verdict = s.protocol.onMessage(s.incoming);
+    if (verdict != wire::Verdict::kAccept) {
+      violation(s, verdict);
+      return;
+    }
+    using P = tt::v1::Envelope::PayloadCase;
+    switch (s.incoming.payload_case()) {
+      case P::kHello:
+        onHello(s);
+        return;
+      case P::kObservation:
+        onObservation(s, received);
+        return;
+      case P::kPing: {
+        const auto ping = s.incoming.ping();
+        auto* pong = s.outgoing.mutable_pong();
+        pong->set_id(ping.id());
+        pong->set_t1_ns(ping.t1_ns());
+        pong->set_t2_ns(received);
+        pong->set_t3_ns(clock.now());
+        send(s);
+        return;
+      }
+      case P::kPong:
+        onPong(s, received);
+        return;
+      case P::kHeartbeat:
+        ++heartbeats_received;
+        return;
+      case P::kError:
+        close(s, "producer said: " + s.incoming.error().message(), nullptr);
+        return;
+      default:
+        return;  // strike plans etc.: nothing to do here yet
+    }
+  }
+
+  void violation(Session& s, wire::Verdict verdict) {
+    ++by_verdict[static_cast<std::size_t>(verdict)];
+    ++closed_protocol;
+    tt::v1::Envelope env;
+    env.mutable_error()->set_code(tt::v1::Error::CODE_PROTOCOL_VIOLATION);
+    env.mutable_error()->set_message(std::string("protocol violation: ") + wire::toString(verdict));
+    close(s, wire::toString(verdict), &env);
+  }
+
+  void onHello(Session& s) {
+    const auto& h = s.incoming.hello();
+    const auto check =
+        wire::checkHello(h.schema_version(), h.role(), h.node_name().size(), tt::v1::ROLE_PRODUCER);
+    if (check != wire::HelloCheck::kOk) {
+      ++refused_hello;
+      tt::v1::Envelope env;
+      auto* err = env.mutable_error();
+      err->set_code(check == wire::HelloCheck::kVersionMismatch
+                        ? tt::v1::Error::CODE_VERSION_MISMATCH
+                        : tt::v1::Error::CODE_WRONG_ROLE);
+      err->set_message("consumer '" + config.node_name + "' refuses '" +
+                       h.node_name().substr(0, kMaxNodeNameBytes) + "': " + wire::toString(check) +
+                       " (peer schema " + std::to_string(h.schema_version()) + ", role " +
+                       std::to_string(h.role()) + "; expected schema " +
+                       std::to_string(tt::v1::SCHEMA_VERSION_CURRENT) + ", role producer)");
+      close(s, err->message(), &env);
+      return;
+    }
+    const auto& name = h.node_name();
+    std::memcpy(s.name.data(), name.data(), name.size());
+    s.name[name.size()] = '\0';
+    sendPing(s);  // the handshake finishes after initial_sync_pings pongs
+  }
+
+  void sendPing(Session& s) {
+    auto* ping = s.outgoing.mutable_ping();
+    const std::uint64_t id = s.next_ping_id++;
+    const Nanos t1 = clock.now();
+    s.ping_t1[id % kPingSlots] = t1;
+    ping->set_id(id);
+    ping->set_t1_ns(t1);
+    send(s);
+  }
+
+  void onPong(Session& s, Nanos t4) {
+    const auto& pong = s.incoming.pong();
+    // Only pongs to our own recent pings count; others are ignored, not trusted.
+    if (pong.id() == 0 || pong.id() >= s.next_ping_id || s.next_ping_id - pong.id() > kPingSlots ||
+        s.ping_t1[pong.id() % kPingSlots] != pong.t1_ns()) {
+      return;
+    }
+    s.estimator.add({pong.t1_ns(), pong.t2_ns(), pong.t3_ns(), t4});
+    if (s.state != LinkState::kHandshake) return;
+    if (++s.handshake_pongs < config.initial_sync_pings || !s.estimator.valid()) {
+      sendPing(s);
+      return;
+    }
+    auto* hello = s.outgoing.mutable_hello();
+    hello->set_schema_version(tt::v1::SCHEMA_VERSION_CURRENT);
+    hello->set_role(tt::v1::ROLE_CONSUMER);
+    hello->set_node_name(config.node_name);
+    send(s);
+    s.state = LinkState::kReady;
+    spdlog::info("link: producer '{}' ({}) ready, clock offset {:.6f} s, round trip {:.1f} us",
+                 s.name.data(), s.address, toSeconds(s.estimator.offset()),
+                 static_cast<double>(s.estimator.bestRoundTrip()) * 1e-3);
+    scheduleSync(s);
+  }
+
+  void onObservation(Session& s, Nanos received) {
+    if (s.state != LinkState::kReady) {
+      violation(s, wire::Verdict::kBeforeHello);
+      return;
+    }
+    wire::Observation obs;
+    if (!wire::fromProto(s.incoming.observation(), obs)) {
+      drop(s, wire::Verdict::kTooManyCentres);
+      return;
+    }
+    const Nanos offset = s.estimator.offset();
+    // The rules run in the sender's clock (our "now" shifted into it), so
+    // offset refinements cannot make a steady stream look like it goes backwards.
+    Nanos now_sender = 0;
+    if (__builtin_add_overflow(clock.now(), offset, &now_sender)) now_sender = INT64_MAX;
+    const auto verdict =
+        wire::checkObservation(obs, s.have_last ? &s.last : nullptr, now_sender, config.limits);
+    Nanos local = 0;
+    if (verdict != wire::Verdict::kAccept) {
+      drop(s, verdict);
+      return;
+    }
+    if (!wire::toLocalTime(obs.capture_time, offset, local)) {
+      drop(s, wire::Verdict::kOutOfRange);
+      return;
+    }
+    s.last = obs;
+    s.have_last = true;
+    DeliveredObservation& d = delivery;
+    d.observation = obs;
+    d.observation.capture_time = local;
+    d.sender_capture_time = obs.capture_time;
+    d.receive_time = received;
+    d.clock_offset = offset;
+    d.producer_id = s.id;
+    d.producer_name = s.name;
+    ++s.delivered;
+    ++delivered;
+    if (callback) callback(d);
+    mailbox.push(d);
+  }
+
+  void drop(Session& s, wire::Verdict verdict) {
+    ++by_verdict[static_cast<std::size_t>(verdict)];
+    if (drop_log.allow(clock.now())) {
+      spdlog::warn("link: dropped an observation from '{}': {} ({} more drops folded)",
+                   s.name.data(), wire::toString(verdict), drop_log.suppressed());
+    }
+  }
+
+  void send(Session& s) {
+    const std::size_t n =
+        wire::encodeFrame(s.outgoing, s.scratch.data(), s.scratch.size(), config.max_frame_bytes);
+    if (n > 0) s.sender.append(s.scratch.data(), n);
+  }
+
+  void tick(const std::shared_ptr<Session>& s) {
+    s->timer.expires_after(chrono(config.heartbeat_interval));
+    s->timer.async_wait([this, s](const boost::system::error_code& ec) {
+      if (ec || s->closed) return;
+      if (std::chrono::steady_clock::now() - s->last_receive > chrono(config.dead_peer_timeout)) {
+        ++dead_peers;
+        close(*s,
+              "silent for more than " + std::to_string(toSeconds(config.dead_peer_timeout)) +
+                  " s (dead peer)",
+              nullptr);
+        return;
+      }
+      s->outgoing.mutable_heartbeat()->set_sent_ns(clock.now());
+      send(*s);
+      tick(s);
+    });
+  }
+
+  void scheduleSync(Session& s) {
+    s.sync_timer.expires_after(chrono(config.clock_sync_interval));
+    const auto id = s.id;
+    s.sync_timer.async_wait([this, id](const boost::system::error_code& ec) {
+      if (ec) return;
+      const auto it = sessions.find(id);
+      if (it == sessions.end() || it->second->closed) return;
+      sendPing(*it->second);
+      scheduleSync(*it->second);
+    });
+  }
+
+  // Closes one connection; `farewell` (an Error) is written first if given.
+  void close(Session& s, const std::string& why, const tt::v1::Envelope* farewell) {
+    if (s.closed) return;
+    s.closed = true;
+    boost::system::error_code ignored;
+    if (farewell != nullptr) {
+      s.sender.detach();
+      std::vector<std::uint8_t> frame;
+      if (wire::appendFrame(*farewell, frame)) asio::write(s.socket, asio::buffer(frame), ignored);
+    }
+    s.sender.detach();
+    s.timer.cancel();
+    s.sync_timer.cancel();
+    s.socket.shutdown(tcp::socket::shutdown_both, ignored);
+    s.socket.close(ignored);
+    spdlog::info("link: connection {} from {} ('{}') closed: {}", s.id, s.address, s.name.data(),
+                 why);
+    // Erase later: the session may be on the call stack of its own handler.
+    asio::post(io, [this, id = s.id] { sessions.erase(id); });
+  }
+
+  ConsumerStats snapshot() const {
+    ConsumerStats st;
+    bool any_ready = false;
+    for (const auto& [id, s] : sessions) {
+      if (s->closed) continue;
+      PeerStats p;
+      p.id = id;
+      p.name = s->name.data();
+      p.address = s->address;
+      p.state = s->state;
+      p.clock_valid = s->estimator.valid();
+      p.clock_offset = s->estimator.offset();
+      p.best_round_trip = s->estimator.bestRoundTrip();
+      p.sync_samples = s->estimator.accepted();
+      p.delivered = s->delivered;
+      any_ready = any_ready || s->state == LinkState::kReady;
+      st.peers.push_back(std::move(p));
+    }
+    st.state = !running    ? LinkState::kStopped
+               : any_ready ? LinkState::kReady
+                           : LinkState::kListening;
+    st.connections_accepted = connections_accepted;
+    st.refused_allowlist = refused_allowlist;
+    st.refused_too_many = refused_too_many;
+    st.refused_hello = refused_hello;
+    st.closed_protocol = closed_protocol;
+    st.closed_by_peer = closed_by_peer;
+    st.dead_peers = dead_peers;
+    st.frames_received = frames_received;
+    st.delivered = delivered;
+    st.mailbox_overwritten = mailbox.overwritten();
+    st.heartbeats_received = heartbeats_received;
+    st.by_verdict = by_verdict;
+    st.framing_errors = framing_errors;
+    return st;
+  }
+
+  ConsumerConfig config;
+  const Clock& clock;
+  asio::io_context io;
+  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
+  std::thread thread;
+  tcp::acceptor acceptor;
+  ObservationMailbox mailbox;
+  ObservationCallback callback;
+  std::map<std::uint32_t, std::shared_ptr<Session>> sessions;
+  std::uint32_t next_session_id = 0;
+  DeliveredObservation delivery;  // reused, so delivering allocates nothing
+  tt::log::RateLimit drop_log;
+  tt::log::RateLimit refuse_log;
+  bool stopping = false;
+  bool running = false;
+  std::uint16_t bound_port = 0;
+
+  // Counters: written on the io thread, read through snapshot() there.
+  std::uint64_t connections_accepted = 0, refused_allowlist = 0, refused_too_many = 0,
+                refused_hello = 0, closed_protocol = 0, closed_by_peer = 0, dead_peers = 0,
+                frames_received = 0, delivered = 0, heartbeats_received = 0, framing_errors = 0;
+  std::array<std::uint64_t, wire::kVerdictCount> by_verdict{};
+};
+
+Consumer::Consumer(ConsumerConfig config, const Clock& clock)
+    : impl_(std::make_unique<Impl>(std::move(config), clock)) {}
+
+Consumer::~Consumer() {
+  stop();
+}
+
+void Consumer::setObservationCallback(ObservationCallback callback) {
+  impl_->callback = std::move(callback);
+}
+
+void Consumer::start() {
+  if (impl_->running) return;
+  auto& i = *impl_;
+  boost::system::error_code ec;
+  const auto address = asio::ip::make_address(i.config.listen_address, ec);
+  const std::string where = i.config.listen_address + ":" + std::to_string(i.config.port);
+  if (ec) throw std::runtime_error("link: listen address '" + where + "' is invalid");
+  const tcp::endpoint endpoint(address, i.config.port);
+  i.acceptor = tcp::acceptor(i.io);
+  i.acceptor.open(endpoint.protocol(), ec);
+  if (!ec) i.acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) i.acceptor.bind(endpoint, ec);
+  if (!ec) i.acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("link: cannot listen on " + where + ": " + ec.message());
+  i.bound_port = i.acceptor.local_endpoint().port();
+  i.stopping = false;
+  i.running = true;
+  i.io.restart();
+  i.work.emplace(i.io.get_executor());
+  i.accept();
+  i.thread = std::thread([this] { impl_->io.run(); });
+  spdlog::info("link: '{}' listening on {}:{}", i.config.node_name, i.config.listen_address,
+               i.bound_port);
+}
+
+void Consumer::stop() {
+  auto& i = *impl_;
+  if (!i.thread.joinable()) return;
+  asio::post(i.io, [&i] {
+    i.stopping = true;
+    boost::system::error_code ignored;
+    i.acceptor.close(ignored);
+    for (auto& [id, s] : i.sessions) i.close(*s, "consumer stopping", nullptr);
+    i.work.reset();
+  });
+  i.thread.join();
+  i.sessions.clear();
+  i.running = false;
+  i.mailbox.interrupt();
+}
+
+ObservationMailbox& Consumer::mailbox() noexcept {
+  return impl_->mailbox;
+}
+
+std::uint16_t Consumer::port() const noexcept {
+  return impl_->bound_port;
+}
+
+ConsumerStats Consumer::stats() const {
+  auto& i = *impl_;
+  if (!i.thread.joinable()) return i.snapshot();
+  std::promise<ConsumerStats> promise;
+  auto future = promise.get_future();
+  asio::post(i.io, [&i, &promise] { promise.set_value(i.snapshot()); });
+  return future.get();
+}
+
+}  // namespace tt::link

@@ -1,0 +1,5 @@
+# tt_wire: framing, validation rules and clock-offset arithmetic; no I/O, so
+# it is unit-testable and fuzzable.
+tt_library(tt_wire
+  SOURCES src/framing.cpp src/observation.cpp src/clock_sync.cpp src/validation.cpp
+  DEPS tt_core tt_proto)
