@@ -65,7 +65,7 @@ estimator:
   # Paper section 4.2: vision RMS error below 5 mm.
   measurement_sigma_m: 0.005
   # White acceleration noise density covering unmodelled drag/spin variation.
-  accel_noise: 1.0
+  accel_noise: 0.3
   # Added to the velocity covariance at each bounce (bounce model spread).
   bounce_velocity_sigma: 0.25
   # Mahalanobis gate of one observation, chi^2 with 3 dof at 99.9 %.

@@ -1,0 +1,87 @@
+// Ball state estimator: an extended Kalman filter on position and velocity
+// whose prediction step is the physical model itself (drag, Magnus with the
+// configured spin, table bounce with its saltation matrix), so bounces are
+// segmented by the model and confirmed by the following observations.
+// Outliers are rejected by a Mahalanobis gate; a run of rejections (the ball
+// did something the model did not predict, or a new ball) restarts the track
+// from the rejected observations. Every accepted observation re-predicts the
+// stroke point. All storage is fixed-size: update() never allocates.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "tt/ball/config.hpp"
+#include "tt/core/time.hpp"
+#include "tt/estimation/stroke_prediction.hpp"
+
+namespace tt::estimation {
+
+struct Observation {
+  Nanos stamp = 0;  ///< capture time (motion clock)
+  ball::Vec3 position = ball::Vec3::Zero();
+};
+
+enum class UpdateResult {
+  kAccepted,        ///< filtered into the estimate
+  kRejected,        ///< outside the gate: ignored (counted)
+  kTrackStarting,   ///< first observation of a track, waiting for a second
+  kTrackStarted,    ///< estimate initialised from two observations
+  kTrackRestarted,  ///< too many rejections or a gap: restarted from recent observations
+  kOutOfOrder,      ///< older than the estimate: ignored
+};
+
+[[nodiscard]] std::string_view toString(UpdateResult r) noexcept;
+
+struct BallEstimate {
+  bool valid = false;
+  ball::BallState state{};  ///< t in seconds since `epoch`
+  Mat6 covariance = Mat6::Identity();
+  Nanos epoch = 0;        ///< stamp of the track's first observation
+  int bounces = 0;        ///< table bounces the track went through
+  int robot_bounces = 0;  ///< of which on the robot's half (x > 0)
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t restarts = 0;
+  [[nodiscard]] Nanos stampOf(double t) const noexcept { return epoch + fromSeconds(t); }
+};
+
+class BallEstimator {
+ public:
+  BallEstimator(const ball::BallModel& model, const ball::EstimatorSettings& settings);
+
+  /// Filters one observation and re-predicts the stroke point. noexcept,
+  /// allocation-free.
+  UpdateResult update(const Observation& obs) noexcept;
+
+  /// Forgets the track.
+  void reset() noexcept;
+
+  [[nodiscard]] const BallEstimate& estimate() const noexcept { return estimate_; }
+  /// Stroke point predicted after the latest accepted observation.
+  [[nodiscard]] const StrokePrediction& prediction() const noexcept { return prediction_; }
+  /// Re-predicts to another plane (same model and uncertainty).
+  [[nodiscard]] StrokePrediction predictToPlane(double plane_x) const noexcept;
+
+  [[nodiscard]] const ball::BallModel& model() const noexcept { return model_; }
+  [[nodiscard]] const ball::EstimatorSettings& settings() const noexcept { return settings_; }
+
+ private:
+  static constexpr int kRecent = 8;
+
+  void startFrom(const Observation& first, const Observation& second) noexcept;
+  void propagate(double t) noexcept;
+  void repredict() noexcept;
+  void remember(const Observation& obs) noexcept;
+
+  ball::BallModel model_;
+  ball::EstimatorSettings settings_;
+  BallEstimate estimate_{};
+  StrokePrediction prediction_{};
+  bool have_first_ = false;
+  Observation first_{};
+  int consecutive_rejections_ = 0;
+  std::array<Observation, kRecent> rejected_{};  // ring of the latest rejected observations
+};
+
+}  // namespace tt::estimation

@@ -1,0 +1,214 @@
+#include "tt/estimation/ball_estimator.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace tt::estimation {
+
+std::string_view toString(UpdateResult r) noexcept {
+  switch (r) {
+    case UpdateResult::kAccepted:
+      return "accepted";
+    case UpdateResult::kRejected:
+      return "rejected";
+    case UpdateResult::kTrackStarting:
+      return "track-starting";
+    case UpdateResult::kTrackStarted:
+      return "track-started";
+    case UpdateResult::kTrackRestarted:
+      return "track-restarted";
+    case UpdateResult::kOutOfOrder:
+      return "out-of-order";
+  }
+  return "unknown";
+}
+
+BallEstimator::BallEstimator(const ball::BallModel& model, const ball::EstimatorSettings& settings)
+    : model_(model), settings_(settings) {}
+
+void BallEstimator::reset() noexcept {
+  estimate_ = BallEstimate{};
+  prediction_ = StrokePrediction{};
+  have_first_ = false;
+  consecutive_rejections_ = 0;
+}
+
+void BallEstimator::startFrom(const Observation& first, const Observation& second) noexcept {
+  const std::uint64_t restarts = estimate_.restarts;
+  estimate_ = BallEstimate{};
+  estimate_.restarts = restarts;
+  estimate_.epoch = first.stamp;
+  const double dt = toSeconds(second.stamp - first.stamp);
+  // Two-point start: velocity from the difference, corrected to the second
+  // point for the mean acceleration over the interval.
+  ball::Vec3 v = (second.position - first.position) / dt;
+  const ball::Vec3 a = ball::flightAcceleration(model_.flight, v, ball::Vec3::Zero());
+  v += 0.5 * dt * a;
+  estimate_.state.t = dt;
+  estimate_.state.position = second.position;
+  estimate_.state.velocity = v;
+  const double s2 = settings_.measurement_sigma_m * settings_.measurement_sigma_m;
+  const double vs = settings_.init_velocity_sigma;
+  Mat6& p = estimate_.covariance;
+  p.setZero();
+  p.topLeftCorner<3, 3>() = s2 * Eigen::Matrix3d::Identity();
+  p.topRightCorner<3, 3>() = s2 / dt * Eigen::Matrix3d::Identity();
+  p.bottomLeftCorner<3, 3>() = s2 / dt * Eigen::Matrix3d::Identity();
+  p.bottomRightCorner<3, 3>() = (2.0 * s2 / (dt * dt) + vs * vs) * Eigen::Matrix3d::Identity();
+  estimate_.valid = true;
+  estimate_.accepted = 2;
+  have_first_ = false;
+  consecutive_rejections_ = 0;
+}
+
+void BallEstimator::propagate(double t) noexcept {
+  ball::BallState& s = estimate_.state;
+  Mat6& p = estimate_.covariance;
+  ball::FlyOptions opt;
+  opt.t_end = t;
+  opt.check_net = false;  // the filter follows the ball; the net is the predictor's concern
+  for (;;) {
+    const ball::BallState start = s;
+    const ball::FlightEvent ev = ball::flyToNextEvent(model_, s, opt);
+    const double dt = s.t - start.t;
+    if (ev == ball::FlightEvent::kTableBounce) {
+      ball::BallState before = start;
+      ball::FlyOptions to_contact;
+      to_contact.t_end = s.t;
+      to_contact.apply_bounce = false;
+      to_contact.check_net = false;
+      (void)ball::flyToNextEvent(model_, before, to_contact);
+      const Mat6 f =
+          flightTransition(model_.flight, 0.5 * (start.velocity + before.velocity), start.spin, dt);
+      p = f * p * f.transpose() + processNoise(settings_.accel_noise, dt);
+      const Mat6 salt = bounceSaltation(model_, before, s);
+      p = salt * p * salt.transpose();
+      const double bv = settings_.bounce_velocity_sigma;
+      p.bottomRightCorner<3, 3>() += bv * bv * Eigen::Matrix3d::Identity();
+      ++estimate_.bounces;
+      if (s.position.x() > 0.0) {
+        ++estimate_.robot_bounces;
+      }
+      continue;
+    }
+    if (dt > 0.0) {
+      const Mat6 f =
+          flightTransition(model_.flight, 0.5 * (start.velocity + s.velocity), s.spin, dt);
+      p = f * p * f.transpose() + processNoise(settings_.accel_noise, dt);
+    }
+    if (ev != ball::FlightEvent::kTableBounce) {
+      // kTimeLimit (reached t), or floor: keep the state where it is.
+      return;
+    }
+  }
+}
+
+void BallEstimator::remember(const Observation& obs) noexcept {
+  for (int i = kRecent - 1; i > 0; --i) {
+    rejected_[static_cast<std::size_t>(i)] = rejected_[static_cast<std::size_t>(i - 1)];
+  }
+  rejected_[0] = obs;
+}
+
+void BallEstimator::repredict() noexcept {
+  PredictionRequest req;
+  req.plane_x = settings_.stroke_plane_x;
+  req.horizon_s = settings_.prediction_horizon_s;
+  req.robot_bounces_seen = estimate_.robot_bounces;
+  prediction_ = predictStroke(model_, estimate_.state, estimate_.covariance, req);
+}
+
+StrokePrediction BallEstimator::predictToPlane(double plane_x) const noexcept {
+  if (!estimate_.valid) {
+    return {};
+  }
+  PredictionRequest req;
+  req.plane_x = plane_x;
+  req.horizon_s = settings_.prediction_horizon_s;
+  req.robot_bounces_seen = estimate_.robot_bounces;
+  return predictStroke(model_, estimate_.state, estimate_.covariance, req);
+}
+
+UpdateResult BallEstimator::update(const Observation& obs) noexcept {
+  if (!obs.position.allFinite()) {
+    ++estimate_.rejected;
+    return UpdateResult::kRejected;
+  }
+  if (!estimate_.valid) {
+    const double gap = toSeconds(obs.stamp - first_.stamp);
+    if (!have_first_ || gap > settings_.max_gap_s || gap <= 0.0) {
+      if (have_first_ && gap <= 0.0) {
+        return UpdateResult::kOutOfOrder;
+      }
+      first_ = obs;
+      have_first_ = true;
+      return UpdateResult::kTrackStarting;
+    }
+    startFrom(first_, obs);
+    repredict();
+    return UpdateResult::kTrackStarted;
+  }
+
+  const double t = toSeconds(obs.stamp - estimate_.epoch);
+  if (t <= estimate_.state.t) {
+    return UpdateResult::kOutOfOrder;
+  }
+  if (t - estimate_.state.t > settings_.max_gap_s) {
+    // Lost the ball for too long: the old track says nothing about this one.
+    ++estimate_.restarts;
+    estimate_.valid = false;
+    first_ = obs;
+    have_first_ = true;
+    return UpdateResult::kTrackStarting;
+  }
+
+  // Predict to the observation, then gate and update (H = [I 0]).
+  const ball::BallState saved_state = estimate_.state;
+  const Mat6 saved_cov = estimate_.covariance;
+  const int saved_bounces = estimate_.bounces;
+  const int saved_robot_bounces = estimate_.robot_bounces;
+  propagate(t);
+  const double r2 = settings_.measurement_sigma_m * settings_.measurement_sigma_m;
+  const Mat6& p = estimate_.covariance;
+  const Eigen::Matrix3d s = p.topLeftCorner<3, 3>() + r2 * Eigen::Matrix3d::Identity();
+  const ball::Vec3 innovation = obs.position - estimate_.state.position;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);
+  const double d2 = innovation.dot(ldlt.solve(innovation));
+  if (!(d2 <= settings_.gate_chi2)) {
+    // Keep the estimate as it was: a false detection must not move it.
+    estimate_.state = saved_state;
+    estimate_.covariance = saved_cov;
+    estimate_.bounces = saved_bounces;
+    estimate_.robot_bounces = saved_robot_bounces;
+    ++estimate_.rejected;
+    remember(obs);
+    if (++consecutive_rejections_ >= settings_.max_consecutive_rejections) {
+      // The model lost the ball (or a new ball): restart from the two latest
+      // rejected observations, which agree with each other.
+      ++estimate_.restarts;
+      const Observation latest = rejected_[0];
+      const Observation previous = rejected_[1];
+      startFrom(previous, latest);
+      repredict();
+      return UpdateResult::kTrackRestarted;
+    }
+    return UpdateResult::kRejected;
+  }
+  consecutive_rejections_ = 0;
+  // K = P H^T S^-1 (6x3)
+  const Eigen::Matrix<double, 6, 3> ph = p.leftCols<3>();
+  const Eigen::Matrix<double, 3, 6> kt = ldlt.solve(ph.transpose());
+  Vec6 dx = kt.transpose() * innovation;
+  estimate_.state.position += dx.head<3>();
+  estimate_.state.velocity += dx.tail<3>();
+  // Joseph form keeps P symmetric positive definite.
+  Mat6 ikh = Mat6::Identity();
+  ikh.leftCols<3>() -= kt.transpose();
+  Eigen::Matrix<double, 6, 3> k = kt.transpose();
+  estimate_.covariance = ikh * p * ikh.transpose() + r2 * k * k.transpose();
+  ++estimate_.accepted;
+  repredict();
+  return UpdateResult::kAccepted;
+}
+
+}  // namespace tt::estimation

@@ -1,0 +1,26 @@
+// update() and the re-prediction it runs must not allocate (hot path).
+#include <gtest/gtest.h>
+
+#include "sim_observations.hpp"
+#include "tt/ball/config.hpp"
+#include "tt/ball/serve.hpp"
+#include "tt/estimation/ball_estimator.hpp"
+#include "tt/testing/alloc_counter.hpp"
+
+TEST(BallEstimatorAlloc, UpdateAndPredictionAllocateNothing) {
+  const auto c = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  const auto serve = tt::ball::generateServe(c.model, c.serve, 3);
+  tt::testing::ObservationNoise noise;
+  noise.outlier_probability = 0.1;
+  noise.drop_probability = 0.1;
+  const auto obs =
+      tt::testing::observe(tt::ball::sampleTrajectory(c.model, serve, 125.0, 0.8), noise, 4);
+  tt::estimation::BallEstimator est(c.model, c.estimator);
+  tt::testing::AllocationScope scope;
+  for (const auto& o : obs) {
+    (void)est.update(o.obs);
+  }
+  (void)est.predictToPlane(1.0);
+  EXPECT_EQ(scope.count(), 0U);
+  EXPECT_TRUE(est.estimate().valid);
+}

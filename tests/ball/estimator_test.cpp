@@ -1,0 +1,199 @@
+// The ball estimator on simulated noisy observations: stroke-point accuracy,
+// outlier rejection, bounce segmentation and the prediction statuses.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim_observations.hpp"
+#include "tt/ball/config.hpp"
+#include "tt/ball/serve.hpp"
+#include "tt/estimation/ball_estimator.hpp"
+
+namespace tb = tt::ball;
+namespace te = tt::estimation;
+using tb::Vec3;
+
+namespace {
+
+tb::BallConfig defaults() {
+  return tb::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+}
+
+// The true crossing of the stroke plane (after the robot-side bounce).
+tb::BallState trueStroke(const tb::BallModel& m, const tb::BallState& initial, double plane_x) {
+  tb::BallState s = initial;
+  tb::FlyOptions opt;
+  opt.plane_x = plane_x;
+  opt.t_end = initial.t + 3.0;
+  for (;;) {
+    const auto ev = tb::flyToNextEvent(m, s, opt);
+    if (ev == tb::FlightEvent::kPlane) {
+      return s;
+    }
+    if (ev != tb::FlightEvent::kTableBounce) {
+      ADD_FAILURE() << "serve does not reach the plane";
+      return s;
+    }
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST(BallEstimator, StrokePointFromNoisyObservationsWithOutliersAndDrops) {
+  const tb::BallConfig c = defaults();
+  // The serve carries spin; the estimator's model assumes none: the truth is
+  // simulated with a spin-free copy so the test measures estimation, not
+  // model mismatch (the real-data test covers that).
+  std::vector<double> pos_err;
+  std::vector<double> time_err;
+  std::vector<double> normalised;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    tb::BallState serve = tb::generateServe(c.model, c.serve, seed);
+    serve.spin.setZero();
+    if (!tb::isValidServe(c.model, c.serve, serve)) {
+      continue;
+    }
+    const tb::BallState truth = trueStroke(c.model, serve, c.estimator.stroke_plane_x);
+    const auto traj = tb::sampleTrajectory(c.model, serve, 125.0, truth.t - 0.1);
+    tt::testing::ObservationNoise noise;
+    noise.drop_probability = 0.1;
+    noise.outlier_probability = 0.05;
+    const auto obs = tt::testing::observe(traj, noise, seed * 7919U);
+    te::BallEstimator est(c.model, c.estimator);
+    for (const auto& o : obs) {
+      (void)est.update(o.obs);
+    }
+    const auto& p = est.prediction();
+    ASSERT_EQ(p.status, te::PredictionStatus::kOk) << "seed " << seed;
+    const double t_pred = tt::toSeconds(est.estimate().stampOf(p.at_plane.t));
+    const double e = (p.at_plane.position - truth.position).norm();
+    pos_err.push_back(e);
+    time_err.push_back(std::abs(t_pred - truth.t));
+    normalised.push_back(std::abs(p.at_plane.position.z() - truth.position.z()) / p.sigma_z);
+    EXPECT_LT(e, 0.03) << "seed " << seed;
+  }
+  ASSERT_GE(pos_err.size(), 20U);
+  // 5 mm noise, 100 ms before the stroke: a few mm at the stroke point.
+  EXPECT_LT(median(pos_err), 0.008);
+  EXPECT_LT(median(time_err), 0.002);
+  // The reported uncertainty is honest: median |error| / sigma is near 0.67
+  // for a calibrated Gaussian; accept a factor 2 either way.
+  EXPECT_GT(median(normalised), 0.25);
+  EXPECT_LT(median(normalised), 1.5);
+}
+
+TEST(BallEstimator, OneFalseDetectionDoesNotMoveThePrediction) {
+  const tb::BallConfig c = defaults();
+  tb::BallState serve = tb::generateServe(c.model, c.serve, 5);
+  serve.spin.setZero();
+  const auto traj = tb::sampleTrajectory(c.model, serve, 125.0, 0.5);
+  const auto obs = tt::testing::observe(traj, {}, 11);
+  te::BallEstimator clean(c.model, c.estimator);
+  te::BallEstimator dirty(c.model, c.estimator);
+  const std::size_t bad_at = obs.size() / 2;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    (void)clean.update(obs[i].obs);
+    if (i == bad_at) {
+      // A false detection 1 ms after a real one, 0.25 m off.
+      te::Observation fake = obs[i].obs;
+      fake.stamp += tt::fromMillis(1.0);
+      fake.position += Vec3(0.1, -0.2, 0.1);
+      EXPECT_EQ(dirty.update(fake), te::UpdateResult::kRejected);
+    }
+    (void)dirty.update(obs[i].obs);
+    if (i > bad_at) {
+      EXPECT_EQ(clean.prediction().status, dirty.prediction().status);
+      EXPECT_LT(
+          (clean.prediction().at_plane.position - dirty.prediction().at_plane.position).norm(),
+          1e-9);
+    }
+  }
+  EXPECT_EQ(dirty.estimate().rejected, clean.estimate().rejected + 1);
+}
+
+TEST(BallEstimator, SegmentsTheBounceAndFollowsTheBallAfterIt) {
+  const tb::BallConfig c = defaults();
+  tb::BallState serve = tb::generateServe(c.model, c.serve, 9);
+  serve.spin.setZero();
+  const tb::BallState truth = trueStroke(c.model, serve, c.estimator.stroke_plane_x);
+  const auto traj = tb::sampleTrajectory(c.model, serve, 125.0, truth.t - 0.02);
+  ASSERT_EQ(traj.bounces.size(), 1U);
+  const auto obs = tt::testing::observe(traj, {}, 3);
+  te::BallEstimator est(c.model, c.estimator);
+  int accepted_after_bounce = 0;
+  for (const auto& o : obs) {
+    const auto r = est.update(o.obs);
+    if (tt::toSeconds(o.obs.stamp) > traj.bounces[0].t && r == te::UpdateResult::kAccepted) {
+      ++accepted_after_bounce;
+    }
+  }
+  EXPECT_EQ(est.estimate().robot_bounces, 1);
+  EXPECT_EQ(est.estimate().restarts, 0U);
+  EXPECT_GT(accepted_after_bounce, 3);
+  EXPECT_EQ(est.prediction().status, te::PredictionStatus::kOk);
+  EXPECT_LT((est.prediction().at_plane.position - truth.position).norm(), 0.01);
+}
+
+TEST(BallEstimator, StatusesForNetOutAndAway) {
+  const tb::BallConfig c = defaults();
+  const te::Mat6 cov = te::Mat6::Identity() * 1e-6;
+  te::PredictionRequest req;
+  auto predict = [&](Vec3 p, Vec3 v) {
+    tb::BallState s;
+    s.position = p;
+    s.velocity = v;
+    return te::predictStroke(c.model, s, cov, req).status;
+  };
+  EXPECT_EQ(predict(Vec3(-0.4, 0, 0.1), Vec3(5, 0, 0)), te::PredictionStatus::kNet);
+  EXPECT_EQ(predict(Vec3(-1.0, 0, 0.5), Vec3(12, 0, 0)), te::PredictionStatus::kOut);   // long
+  EXPECT_EQ(predict(Vec3(-1.0, 0, 0.3), Vec3(4, 4, 0.5)), te::PredictionStatus::kOut);  // wide
+  EXPECT_EQ(predict(Vec3(0.5, 0, 0.3), Vec3(-4, 0, 0)), te::PredictionStatus::kNeverReaches);
+  EXPECT_EQ(predict(Vec3(1.3, 0, 0.3), Vec3(4, 0, 0)), te::PredictionStatus::kPassed);
+  EXPECT_EQ(predict(Vec3(-1.2, 0, 0.3), Vec3(5.5, 0, 1.0)), te::PredictionStatus::kOk);
+  EXPECT_EQ(predict(Vec3(0.1, 0, 0.3), Vec3(1.2, 0, 0.5)), te::PredictionStatus::kDoubleBounce);
+}
+
+TEST(BallEstimator, RestartsWhenTheBallIsLostOrReplaced) {
+  const tb::BallConfig c = defaults();
+  te::BallEstimator est(c.model, c.estimator);
+  tb::BallState a = tb::generateServe(c.model, c.serve, 21);
+  a.spin.setZero();
+  const auto obs = tt::testing::observe(tb::sampleTrajectory(c.model, a, 125.0, 0.2), {}, 1);
+  for (const auto& o : obs) {
+    (void)est.update(o.obs);
+  }
+  ASSERT_TRUE(est.estimate().valid);
+  // A different ball appears without a gap: after max_consecutive_rejections
+  // the track restarts on it.
+  tb::BallState b = tb::generateServe(c.model, c.serve, 22);
+  b.spin.setZero();
+  b.t = 0.2 + 0.008;
+  auto traj_b = tb::sampleTrajectory(c.model, b, 125.0, 0.2);
+  const auto obs_b = tt::testing::observe(traj_b, {}, 2);
+  bool restarted = false;
+  for (const auto& o : obs_b) {
+    restarted |= est.update(o.obs) == te::UpdateResult::kTrackRestarted;
+  }
+  EXPECT_TRUE(restarted);
+  EXPECT_LT((est.estimate().state.position - traj_b.samples.back().state.position).norm(), 0.01);
+}
+
+TEST(BallEstimator, NonFiniteAndOutOfOrderObservationsAreIgnored) {
+  const tb::BallConfig c = defaults();
+  te::BallEstimator est(c.model, c.estimator);
+  te::Observation o;
+  o.position = Vec3(std::nan(""), 0, 0);
+  EXPECT_EQ(est.update(o), te::UpdateResult::kRejected);
+  o.position = Vec3(-1.2, 0, 0.3);
+  o.stamp = tt::fromMillis(8);
+  EXPECT_EQ(est.update(o), te::UpdateResult::kTrackStarting);
+  o.stamp = tt::fromMillis(4);
+  EXPECT_EQ(est.update(o), te::UpdateResult::kOutOfOrder);
+  EXPECT_FALSE(est.estimate().valid);
+}
