@@ -1,0 +1,27 @@
+// Subpixel ball edge: along rays from an approximate centre, the point where
+// the (linear, blur-preserving) edge signal crosses the level halfway between
+// the ball's inside and that ray's background. An optically blurred disc keeps
+// its iso-level contours concentric, so the crossing points lie on a circle
+// about the true centre whatever the blur.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <span>
+
+#include "tt/detection/color_classifier.hpp"
+#include "tt/detection/detector_config.hpp"
+
+namespace tt::detection {
+
+/// Bilinear edge signal at (x, y) in pixel-centre coordinates; false if the
+/// 2x2 neighbourhood leaves the image.
+bool sampleSignal(const cv::Mat& bgr, const ColorClassifier& classifier, double x, double y,
+                  float& value) noexcept;
+
+/// Writes up to out.size() edge points; returns how many rays gave one.
+int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
+                     const Eigen::Vector2d& centre, double radius, const EdgeConfig& config,
+                     std::span<Eigen::Vector2d> out) noexcept;
+
+}  // namespace tt::detection
