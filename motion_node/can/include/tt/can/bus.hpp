@@ -25,6 +25,13 @@ enum class BusErrc {
   interface_not_found  // no such CAN interface
 };
 
+}  // namespace tt::can
+
+template <>
+struct std::is_error_code_enum<tt::can::BusErrc> : std::true_type {};
+
+namespace tt::can {
+
 const std::error_category& busCategory() noexcept;
 std::error_code make_error_code(BusErrc e) noexcept;
 
@@ -66,6 +73,3 @@ class Bus {
 };
 
 }  // namespace tt::can
-
-template <>
-struct std::is_error_code_enum<tt::can::BusErrc> : std::true_type {};

@@ -28,7 +28,8 @@ struct Frame {
   Nanos timestamp = 0;
 
   /// A data frame with standard id and the given bytes (at most 8 are used).
-  static Frame make(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) noexcept {
+  static constexpr Frame make(std::uint32_t id,
+                              std::initializer_list<std::uint8_t> bytes) noexcept {
     Frame f;
     f.id = id;
     for (std::uint8_t b : bytes) {
