@@ -2,5 +2,5 @@
 # latest-wins mailbox, config loading and track files.
 tt_library(tt_link
   SOURCES src/cidr.cpp src/mailbox.cpp src/link_state.cpp src/link_config.cpp
-          src/frame_sender.cpp src/producer.cpp src/consumer.cpp src/track_file.cpp
-  DEPS tt_wire tt_core tt_proto Boost::boost Threads::Threads)
+          src/frame_sender.cpp src/producer.cpp src/consumer.cpp src/track_file.cpp src/replay.cpp
+  DEPS tt_wire tt_core tt_proto Boost::boost Threads::Threads fmt::fmt)

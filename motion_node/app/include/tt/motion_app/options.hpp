@@ -1,0 +1,30 @@
+// motion_node's command line (CLI11) turned into MotionNodeSettings.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "tt/motion_app/motion_node.hpp"
+
+namespace tt::motion_app {
+
+struct CommandLine {
+  std::string config_dir = "config";
+  std::string listen_address;  ///< empty: from link.yaml
+  int port = -1;               ///< -1: from link.yaml
+  std::string record_path;
+  double duration_s = 0.0;
+  double stats_interval_s = 1.0;
+  int print_every = 25;
+  std::string log_level = "info";
+};
+
+/// Parses argv; returns the exit code to use if it should not run (help, or
+/// bad flags with the message already printed to stderr).
+std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out);
+
+/// Loads <config_dir>/link.yaml and applies the overrides; throws
+/// tt::config::ConfigError (or std::invalid_argument for a bad flag value).
+MotionNodeSettings makeSettings(const CommandLine& cli);
+
+}  // namespace tt::motion_app

@@ -1,0 +1,54 @@
+#include "tt/motion_app/options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <stdexcept>
+
+namespace tt::motion_app {
+
+std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
+  CLI::App app{"motion_node: receives ball observations from vision_node or tt_replay"};
+  app.add_option("--config-dir", out.config_dir, "folder holding link.yaml")->capture_default_str();
+  app.add_option("--listen", out.listen_address, "listen address (overrides link.yaml)");
+  app.add_option("--port", out.port, "listen port (overrides link.yaml)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--record", out.record_path, "record every received observation to FILE");
+  app.add_option("--duration", out.duration_s, "run for S seconds (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stats-interval", out.stats_interval_s,
+                 "print link statistics every S seconds (0: only at exit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--print-every", out.print_every, "print every Nth received observation (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", out.log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return std::nullopt;
+}
+
+MotionNodeSettings makeSettings(const CommandLine& cli) {
+  MotionNodeSettings s;
+  const auto link = link::loadLinkConfig(cli.config_dir + "/link.yaml");
+  s.link = link.consumer;
+  if (!cli.listen_address.empty()) {
+    if (!link::parseIpv4(cli.listen_address)) {
+      throw std::invalid_argument("--listen " + cli.listen_address + ": not an IPv4 address");
+    }
+    s.link.listen_address = cli.listen_address;
+  }
+  if (cli.port >= 0) s.link.port = static_cast<std::uint16_t>(cli.port);
+  s.record_path = cli.record_path;
+  s.duration_s = cli.duration_s;
+  s.stats_interval_s = cli.stats_interval_s;
+  s.print_every = cli.print_every;
+  return s;
+}
+
+}  // namespace tt::motion_app
