@@ -9,6 +9,7 @@ tt_library(tt_drive_sim
     src/joint_dynamics.cpp
     src/drive.cpp
     src/emulator.cpp
+    src/emulator_config.cpp
   DEPS tt_can tt_core)
 
-tt_executable(drive_emulator SOURCES main.cpp DEPS tt_drive_sim)
+tt_executable(drive_emulator SOURCES main.cpp DEPS tt_drive_sim CLI11::CLI11)
