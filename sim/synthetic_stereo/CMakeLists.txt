@@ -1,0 +1,6 @@
+# tt_synthetic_stereo: renders the ball along a trajectory through the
+# calibrated rig (distortion, motion blur, shading, noise, scene, distractors)
+# and serves it as a capture::FrameSource with ground truth.
+tt_library(tt_synthetic_stereo
+  SOURCES src/ball_path.cpp src/render_settings.cpp src/stereo_renderer.cpp src/synthetic_source.cpp
+  DEPS tt_capture tt_camera tt_core opencv_core fmt::fmt)
