@@ -77,7 +77,7 @@ TEST(DetectorAccuracy, CentreWithin005PxWithoutNoise) {
   }
 }
 
-// Default noise: 3 DN per channel (the synthetic stereo source's default).
+// Noise 3 DN per channel, above the synthetic stereo source's default of 2 DN.
 TEST(DetectorAccuracy, CentreWithin02PxWithDefaultNoise) {
   for (double blur : {0.0, 0.7, 1.5}) {
     const Sweep s = sweep(blur, 3.0, true);
