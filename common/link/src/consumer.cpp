@@ -467,7 +467,7 @@ struct Consumer::Impl {
   tt::log::RateLimit refuse_log;
   bool stopping = false;
   bool running = false;
-  std::uint16_t bound_port = 0;
+  std::atomic<std::uint16_t> bound_port{0};  // read by any thread
 
   // Counters: written on the io thread, read through snapshot() there.
   std::uint64_t connections_accepted = 0, refused_allowlist = 0, refused_too_many = 0,
@@ -509,7 +509,7 @@ void Consumer::start() {
   i.accept();
   i.thread = std::thread([this] { impl_->io.run(); });
   spdlog::info("link: '{}' listening on {}:{}", i.config.node_name, i.config.listen_address,
-               i.bound_port);
+               i.bound_port.load());
 }
 
 void Consumer::stop() {

@@ -1,0 +1,270 @@
+// Two hosts on this machine: network namespaces joined by a veth pair.
+// motion_node (the real binary) runs in namespace A, the producer in B.
+// Needs root and `ip netns`; skips with the reason otherwise.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "raw_peer.hpp"
+#include "tt/link/producer.hpp"
+#include "tt/link/track_file.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+using tt::Nanos;
+
+const std::string kPid = std::to_string(::getpid());
+const std::string kNsA = "ttlinkA" + kPid;  // motion host
+const std::string kNsB = "ttlinkB" + kPid;  // vision host
+const std::string kVethA = "tla" + kPid;
+const std::string kVethB = "tlb" + kPid;
+constexpr const char* kMotionAddr = "10.231.0.1";
+constexpr const char* kVisionAddr = "10.231.0.2";
+constexpr const char* kOutsiderAddr = "10.231.0.3";  // also on B, not allowed
+
+bool run(const std::string& cmd) {
+  return std::system((cmd + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+template <typename Pred>
+bool waitFor(Pred pred, double seconds = 10.0) {
+  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
+  while (!pred()) {
+    if (tt::monotonicNow() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+/// Creates both namespaces and the veth pair; removes them in the destructor
+/// (so also when an assertion fails).
+struct TwoHosts {
+  bool ok = false;
+  std::string why;
+  TwoHosts() {
+    teardown();  // leftovers of a crashed run with the same pid
+    if (!run("ip netns add " + kNsA) || !run("ip netns add " + kNsB)) {
+      why = "cannot create network namespaces (ip netns add failed)";
+      return;
+    }
+    const std::vector<std::string> steps = {
+        "ip link add " + kVethA + " type veth peer name " + kVethB,
+        "ip link set " + kVethA + " netns " + kNsA,
+        "ip link set " + kVethB + " netns " + kNsB,
+        "ip -n " + kNsA + " addr add " + kMotionAddr + "/24 dev " + kVethA,
+        "ip -n " + kNsB + " addr add " + kVisionAddr + "/24 dev " + kVethB,
+        "ip -n " + kNsB + " addr add " + kOutsiderAddr + "/24 dev " + kVethB,
+        "ip -n " + kNsA + " link set lo up",
+        "ip -n " + kNsB + " link set lo up",
+        "ip -n " + kNsA + " link set " + kVethA + " up",
+        "ip -n " + kNsB + " link set " + kVethB + " up",
+    };
+    for (const auto& s : steps) {
+      if (!run(s)) {
+        why = "setup step failed: " + s;
+        return;
+      }
+    }
+    // Wait for both ends to report carrier.
+    ok = waitFor(
+        [] {
+          return run("ip -n " + kNsA + " link show " + kVethA + " | grep -q LOWER_UP") &&
+                 run("ip -n " + kNsB + " link show " + kVethB + " | grep -q LOWER_UP");
+        },
+        10);
+    if (!ok) why = "veth pair did not come up (no LOWER_UP)";
+  }
+  ~TwoHosts() { teardown(); }
+  static void teardown() {
+    run("ip netns del " + kNsA);
+    run("ip netns del " + kNsB);
+  }
+};
+
+/// Moves the calling thread into a namespace; threads it starts inherit it.
+class InNamespace {
+ public:
+  explicit InNamespace(const std::string& name) {
+    home_ = ::open("/proc/thread-self/ns/net", O_RDONLY);
+    const int target = ::open(("/var/run/netns/" + name).c_str(), O_RDONLY);
+    ok_ = home_ >= 0 && target >= 0 && ::setns(target, CLONE_NEWNET) == 0;
+    if (target >= 0) ::close(target);
+  }
+  ~InNamespace() {
+    if (home_ >= 0) {
+      ::setns(home_, CLONE_NEWNET);
+      ::close(home_);
+    }
+  }
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  int home_ = -1;
+  bool ok_ = false;
+};
+
+/// motion_node started with `ip netns exec` (which execs, so the pid is motion_node's).
+struct MotionProcess {
+  pid_t pid = -1;
+  std::string out_path;
+  MotionProcess(const std::string& config_dir, const std::string& record, const std::string& out) {
+    out_path = out;
+    const std::string binary = std::string(TT_BINARY_DIR) + "/motion_node/app/motion_node";
+    pid = ::fork();
+    if (pid == 0) {
+      const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::execlp("ip", "ip", "netns", "exec", kNsA.c_str(), binary.c_str(), "--config-dir",
+               config_dir.c_str(), "--record", record.c_str(), "--print-every", "0",
+               "--stats-interval", "0", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  int stop(int signal) {
+    if (pid <= 0) return -1;
+    ::kill(pid, signal);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    pid = -1;
+    return status;
+  }
+  ~MotionProcess() { stop(SIGKILL); }
+  std::string output() const {
+    std::ifstream in(out_path);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+};
+
+std::string makeConfigDir(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::ifstream in(std::string(TT_CONFIG_DIR) + "/link.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto pos = text.find(from);
+    if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  };
+  replace("listen_address: 127.0.0.1", std::string("listen_address: ") + kMotionAddr);
+  replace("allowlist: [127.0.0.0/8]", std::string("allowlist: [") + kVisionAddr + "/32]");
+  replace("dead_peer_timeout_s: 1.0", "dead_peer_timeout_s: 0.5");
+  std::ofstream(dir + "/link.yaml") << text;
+  return dir;
+}
+
+TEST(TwoHostLink, ExactlyOnceInOrderAcrossARestartAndAllowlistRefusal) {
+  if (::geteuid() != 0)
+    GTEST_SKIP() << "needs root for ip netns (running as uid " << ::geteuid() << ")";
+  if (!run("ip netns list")) GTEST_SKIP() << "the ip tool has no netns support here";
+  const std::string binary = std::string(TT_BINARY_DIR) + "/motion_node/app/motion_node";
+  if (!std::filesystem::exists(binary)) GTEST_SKIP() << "motion_node is not built: " << binary;
+  TwoHosts hosts;
+  if (!hosts.ok) GTEST_SKIP() << "network namespaces unavailable: " << hosts.why;
+
+  const std::string dir = (std::filesystem::temp_directory_path() / ("tt_netns_" + kPid)).string();
+  const auto config_dir = makeConfigDir(dir + "/config");
+  const std::string rec1 = dir + "/first.tt";
+  const std::string rec2 = dir + "/second.tt";
+  const Nanos offset = 7 * tt::kNanosPerSecond;  // the vision host's clock is 7 s ahead
+  tt::OffsetClock vision_clock(offset);
+
+  auto motion1 = std::make_unique<MotionProcess>(config_dir, rec1, dir + "/motion1.out");
+  InNamespace on_b(kNsB);
+  ASSERT_TRUE(on_b.ok()) << "setns into " << kNsB;
+  tt::link::ProducerConfig pc;
+  pc.host = kMotionAddr;
+  pc.bind_address = kVisionAddr;
+  pc.port = 47800;
+  pc.node_name = "vision_node";
+  pc.reconnect_initial = 20 * tt::kNanosPerMilli;
+  pc.reconnect_max = 100 * tt::kNanosPerMilli;
+  tt::link::Producer producer(pc, vision_clock);
+  producer.start();
+  ASSERT_TRUE(waitFor([&] { return producer.ready(); })) << producer.lastError();
+
+  // A steady 500 Hz stream, running through the kill and the restart.
+  std::atomic<std::uint64_t> seq{0};
+  std::atomic<std::uint64_t> last_queued{0};
+  std::atomic<bool> streaming{true};
+  std::thread publisher([&] {
+    Nanos next = tt::monotonicNow();
+    while (streaming) {
+      tt::wire::Observation o;
+      o.sequence = ++seq;
+      o.capture_time = vision_clock.now();
+      o.position_m = {-1.0 + 0.0001 * static_cast<double>(o.sequence % 10000), 0.1, 0.25};
+      if (producer.publish(o) == tt::link::PublishResult::kQueued) last_queued = o.sequence;
+      next += 2 * tt::kNanosPerMilli;
+      tt::sleepUntil(next);
+    }
+  });
+  ASSERT_TRUE(waitFor([&] { return last_queued >= 300; }));
+  motion1->stop(SIGKILL);  // mid-stream
+  ASSERT_TRUE(waitFor([&] { return !producer.ready(); }));
+  const std::uint64_t seq_at_kill = seq;
+  auto motion2 = std::make_unique<MotionProcess>(config_dir, rec2, dir + "/motion2.out");
+  ASSERT_TRUE(waitFor([&] { return producer.ready(); })) << producer.lastError();
+  const std::uint64_t resumed_from = seq;
+  ASSERT_TRUE(waitFor([&] { return last_queued >= resumed_from + 300; }));
+
+  // Someone on the vision host but outside the allowlist is refused.
+  {
+    tt::testing::RawPeer outsider;
+    ASSERT_TRUE(outsider.connect(kMotionAddr, 47800, kOutsiderAddr));
+    const auto reply = outsider.receiveKind(tt::v1::Envelope::kError);
+    ASSERT_TRUE(reply);
+    EXPECT_EQ(reply->error().code(), tt::v1::Error::CODE_NOT_ALLOWED);
+    EXPECT_TRUE(outsider.waitClosed());
+  }
+  streaming = false;
+  publisher.join();
+  const std::uint64_t final_seq = last_queued;
+  ASSERT_TRUE(waitFor([&] { return producer.pendingBytes() == 0; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // motion_node records the tail
+  const int status = motion2->stop(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  producer.stop();
+  EXPECT_EQ(producer.stats().sessions, 2U);
+
+  const auto first = tt::link::readTrackFile(rec1);
+  const auto second = tt::link::readTrackFile(rec2);
+  ASSERT_GE(first.size(), 250U);
+  ASSERT_FALSE(second.empty());
+  // Exactly once, in order: each recording is one contiguous run of sequence numbers.
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    ASSERT_EQ(first[i].observation.sequence, i + 1) << "first run, entry " << i;
+  }
+  const std::uint64_t start2 = second.front().observation.sequence;
+  for (std::size_t i = 0; i < second.size(); ++i) {
+    ASSERT_EQ(second[i].observation.sequence, start2 + i) << "second run, entry " << i;
+  }
+  EXPECT_GT(start2, first.back().observation.sequence);
+  EXPECT_LE(start2, resumed_from + 1);
+  EXPECT_GE(start2, seq_at_kill);
+  EXPECT_EQ(second.back().observation.sequence, final_seq);  // nothing lost after resuming
+  // Clock conversion: both hosts share this machine's monotonic clock, so the
+  // converted capture time is the sender's minus the injected 7 s.
+  for (const auto* run : {&first, &second}) {
+    for (const auto& s : *run) {
+      ASSERT_NEAR(static_cast<double>(s.capture_time_motion),
+                  static_cast<double>(s.observation.capture_time - offset), 200e3);
+      EXPECT_EQ(s.producer, "vision_node");
+    }
+  }
+  const auto out = motion2->output();
+  EXPECT_THAT(out, HasSubstr("allowlist 1"));
+  EXPECT_THAT(out, HasSubstr("final statistics"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
