@@ -159,12 +159,15 @@ std::error_code SdoClient::request(const can::Frame& req, can::Frame& resp, std:
   }
   const Nanos deadline = monotonicNow() + timeout_;
   for (;;) {
-    const Nanos left = deadline - monotonicNow();
-    if (left <= 0) break;
+    // After the deadline, still look at what is queued (poll) before giving up.
+    const Nanos left = std::max<Nanos>(deadline - monotonicNow(), 0);
     can::Frame f;
     const std::error_code ec = bus_.receive(f, left);
-    if (ec == can::BusErrc::timeout) break;
-    if (ec) continue;  // error frames: keep waiting for the answer until the deadline
+    if (ec == can::BusErrc::timeout || ec == can::BusErrc::closed) break;
+    if (ec) {  // error frames: keep waiting for the answer until the deadline
+      if (left == 0) break;
+      continue;
+    }
     if (f.id == cob::sdoTx(node_) && !f.extended && !f.rtr) {
       if (f.dlc != 8)
         return protocolError(index, sub, op, abort_code::kBadCommand,

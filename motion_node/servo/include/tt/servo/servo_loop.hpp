@@ -1,0 +1,186 @@
+// The CANopen master's 3 ms servo loop for the arm's drives (CiA 402, cyclic
+// synchronous position). Two phases:
+//
+//  configure()  blocking start-up, not real-time: bus-load check, NMT reset
+//               and boot-up of every drive, SDO configuration (drive_setup),
+//               refusal of a missing or faulted drive (named), NMT start.
+//  cycle(now)   one servo cycle, real-time safe (no allocation, logging,
+//               exception): drain the bus (heartbeats, EMCY, late TPDOs),
+//               SYNC, one RPDO per drive with the reference `lead_cycles`
+//               ahead of the plan, then read the TPDOs until all are there or
+//               the wait ends; safety checks; a stop decided in this cycle
+//               is sent at once (RPDOs after the TPDOs, applied at the next
+//               SYNC).
+//  run(stop)    calls cycle() on an absolute 3 ms grid (clock_nanosleep).
+//
+// Safety: references pass the ReferenceLimiter (position, velocity and
+// acceleration limits). A TPDO missing for tpdo_missing_cycles, a heartbeat
+// timeout, an EMCY, a drive fault, a following error over the limit, a
+// rebooted node or a bus-off stop the arm (quick stop or deceleration to
+// hold); so does a lost vision link while the arm moves. stopReport() says
+// what, where and when.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "tt/can/bus.hpp"
+#include "tt/canopen/bus_load.hpp"
+#include "tt/canopen/cia402.hpp"
+#include "tt/canopen/emcy.hpp"
+#include "tt/canopen/heartbeat.hpp"
+#include "tt/canopen/pdo.hpp"
+#include "tt/servo/cycle_stats.hpp"
+#include "tt/servo/reference_limiter.hpp"
+#include "tt/servo/reference_source.hpp"
+#include "tt/servo/servo_config.hpp"
+
+namespace tt::servo {
+
+enum class ServoState {
+  idle,      // not configured
+  enabling,  // stepping the drives to operation enabled, holding position
+  running,   // streaming references
+  stopping,  // controlled stop in progress
+  stopped,   // holding (decelerate) or quick stop active; needs a new start-up
+  fault,     // start-up of the power stage failed (enable timeout)
+};
+
+enum class StopReason {
+  none,
+  tpdo_missing,
+  heartbeat_timeout,
+  emcy,
+  drive_fault,
+  following_error,
+  vision_link_lost,
+  node_reboot,
+  bus_error,
+  enable_timeout,
+  requested,
+};
+
+std::string_view toString(ServoState s) noexcept;
+std::string_view toString(StopReason r) noexcept;
+
+/// What stopped the arm. Filled inside the cycle (no strings there);
+/// describe() turns it into words off the cycle.
+struct StopReport {
+  StopReason reason = StopReason::none;
+  StopMode mode = StopMode::quick_stop;
+  int joint = -1;  // index into the config's joints, -1 if none
+  std::uint8_t node = 0;
+  std::uint64_t detected_cycle = 0;  // cycle in which the problem was seen
+  std::uint64_t stop_cycle = 0;      // cycle whose RPDOs first carried the stop
+  std::uint16_t statusword = 0;
+  canopen::Emcy emcy{};
+  double following_error = 0;  // rad
+  int missed_cycles = 0;
+};
+
+struct StartupResult {
+  bool ok = false;
+  std::string error;  // names the drive (joint name and node id) and the cause
+  canopen::BusLoad bus_load;
+  Nanos duration = 0;  // configure() time
+};
+
+/// One drive as the master sees it.
+struct DriveView {
+  canopen::cia402::PowerState state = canopen::cia402::PowerState::not_ready_to_switch_on;
+  std::uint16_t statusword = 0;
+  std::int32_t actual_counts = 0;
+  double actual_rad = 0;
+  std::int32_t target_counts = 0;  // last sent
+  std::uint16_t controlword = 0;   // last sent
+  int missed = 0;                  // consecutive cycles without TPDO
+  bool fresh = false;              // TPDO received this cycle
+};
+
+class ServoLoop {
+ public:
+  /// `bus` and `source` must outlive the loop. Preallocates everything.
+  ServoLoop(const ServoConfig& config, can::Bus& bus, ReferenceSource& source);
+
+  /// Blocking start-up; see the header comment. Call once.
+  StartupResult configure();
+
+  /// One cycle at `now` (ns on the clock the bus stamps frames with).
+  void cycle(Nanos now) noexcept;
+
+  /// Real-time loop on CLOCK_MONOTONIC until `stop` is true or `max_cycles`
+  /// cycles ran (0 = no limit).
+  void run(const std::atomic<bool>& stop, std::uint64_t max_cycles = 0) noexcept;
+
+  /// From any thread: the vision link's health (lost while moving = stop).
+  void setVisionLinkUp(bool up) noexcept { link_up_.store(up, std::memory_order_relaxed); }
+  /// From any thread: a controlled stop (deceleration to hold).
+  void requestStop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  [[nodiscard]] ServoState state() const noexcept { return state_.load(std::memory_order_acquire); }
+  [[nodiscard]] const StopReport& stopReport() const noexcept { return report_; }
+  /// The report in words, naming joint, node and cause (allocates).
+  [[nodiscard]] std::string describeStop() const;
+  [[nodiscard]] const CycleStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] const DriveView& drive(std::size_t i) const noexcept { return drives_[i]; }
+  [[nodiscard]] std::size_t jointCount() const noexcept { return config_.joint_count; }
+  [[nodiscard]] const ServoConfig& config() const noexcept { return config_; }
+  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_; }
+  /// Cycle and time at which every drive reported operation enabled (0 = not yet).
+  [[nodiscard]] std::uint64_t enabledCycle() const noexcept { return enabled_cycle_; }
+  [[nodiscard]] Nanos enabledAt() const noexcept { return enabled_at_; }
+  /// monotonicNow() when configure() began.
+  [[nodiscard]] Nanos startupBegan() const noexcept { return startup_began_; }
+  /// The plan time (since streaming began) of the references sent in the last cycle.
+  [[nodiscard]] Nanos lastPlanTime() const noexcept { return last_plan_time_; }
+  /// Commanded joint positions (rad) of the last cycle (after the limiter).
+  [[nodiscard]] const JointVector& commanded() const noexcept { return limiter_.position(); }
+  [[nodiscard]] const ReferenceLimiter& limiter() const noexcept { return limiter_; }
+
+ private:
+  void drain(Nanos now) noexcept;
+  void dispatch(const can::Frame& f, Nanos now, bool in_wait) noexcept;
+  void handleBusError(std::error_code ec, Nanos now) noexcept;
+  void computeCommands(Nanos now) noexcept;
+  void sendCommands() noexcept;
+  void waitForTpdos(Nanos now) noexcept;
+  void checkFeedback(Nanos now) noexcept;
+  void triggerStop(StopReason reason, int joint, StopMode mode) noexcept;
+  void holdAtActual() noexcept;
+  [[nodiscard]] int jointOfNode(std::uint8_t node) const noexcept {
+    return node <= canopen::kMaxNodeId ? joint_of_node_[node] : -1;
+  }
+
+  ServoConfig config_;
+  can::Bus& bus_;
+  ReferenceSource& source_;
+  ReferenceLimiter limiter_;
+  canopen::HeartbeatConsumer heartbeat_;
+  CycleStats stats_;
+  std::array<DriveView, kMaxJoints> drives_{};
+  std::array<std::int8_t, canopen::kMaxNodeId + 1> joint_of_node_{};
+  std::array<JointVector, 21> history_{};  // commanded positions, by cycle % size
+  std::atomic<ServoState> state_{ServoState::idle};
+  StopReport report_;
+  std::atomic<bool> link_up_{true};
+  std::atomic<bool> stop_requested_{false};
+  bool stop_sent_pending_ = false;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t enabled_cycle_ = 0;
+  std::uint64_t enabling_cycles_ = 0;
+  Nanos enabled_at_ = 0;
+  Nanos startup_began_ = 0;
+  Nanos stream_start_ = 0;
+  Nanos last_plan_time_ = 0;
+  Nanos last_cycle_start_ = 0;
+  std::size_t fresh_count_ = 0;
+};
+
+/// SCHED_FIFO at `priority` and/or mlockall(MCL_CURRENT | MCL_FUTURE) for the
+/// calling thread; returns "" or what failed and why (e.g. "SCHED_FIFO 80:
+/// Operation not permitted (needs CAP_SYS_NICE or an rtprio limit)").
+std::string applyRealtime(bool sched_fifo, int priority, bool lock_memory);
+
+}  // namespace tt::servo

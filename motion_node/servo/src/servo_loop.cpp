@@ -1,0 +1,391 @@
+#include "tt/servo/servo_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tt/canopen/cob.hpp"
+#include "tt/canopen/nmt.hpp"
+
+namespace tt::servo {
+
+using canopen::cia402::PowerState;
+namespace cw = canopen::cia402::controlword;
+namespace sw = canopen::cia402::statusword;
+
+std::string_view toString(ServoState s) noexcept {
+  switch (s) {
+    case ServoState::idle:
+      return "idle";
+    case ServoState::enabling:
+      return "enabling";
+    case ServoState::running:
+      return "running";
+    case ServoState::stopping:
+      return "stopping";
+    case ServoState::stopped:
+      return "stopped";
+    case ServoState::fault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+std::string_view toString(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::none:
+      return "none";
+    case StopReason::tpdo_missing:
+      return "TPDO missing";
+    case StopReason::heartbeat_timeout:
+      return "heartbeat timeout";
+    case StopReason::emcy:
+      return "emergency message";
+    case StopReason::drive_fault:
+      return "drive left operation enabled";
+    case StopReason::following_error:
+      return "following error over the limit";
+    case StopReason::vision_link_lost:
+      return "vision link lost while moving";
+    case StopReason::node_reboot:
+      return "drive rebooted";
+    case StopReason::bus_error:
+      return "CAN bus error";
+    case StopReason::enable_timeout:
+      return "drive did not reach operation enabled";
+    case StopReason::requested:
+      return "stop requested";
+  }
+  return "unknown";
+}
+
+ServoLoop::ServoLoop(const ServoConfig& config, can::Bus& bus, ReferenceSource& source)
+    : config_(config), bus_(bus), source_(source), limiter_(config) {
+  joint_of_node_.fill(-1);
+  for (std::size_t i = 0; i < config_.joint_count; ++i)
+    joint_of_node_[config_.joints[i].node_id] = static_cast<std::int8_t>(i);
+}
+
+void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noexcept {
+  Nanos next = monotonicNow() + config_.period;
+  std::uint64_t done = 0;
+  while (!stop.load(std::memory_order_relaxed) && (max_cycles == 0 || done < max_cycles)) {
+    sleepUntil(next);
+    const Nanos woke = monotonicNow();
+    stats_.wake_latency.add(woke - next);
+    if (woke - next > config_.period) {
+      // Far behind (e.g. the process was stopped): restart the grid instead
+      // of firing a burst of catch-up cycles.
+      ++stats_.counters.overruns;
+      next = woke;
+    }
+    cycle(next);
+    next += config_.period;
+    ++done;
+  }
+}
+
+void ServoLoop::cycle(Nanos now) noexcept {
+  const Nanos begin = monotonicNow();
+  if (last_cycle_start_ != 0) stats_.period.add(begin - last_cycle_start_);
+  last_cycle_start_ = begin;
+  ++cycle_;
+  ++stats_.counters.cycles;
+  const ServoState s = state();
+  if (s == ServoState::idle) return;
+
+  drain(now);
+  if (s != ServoState::stopped && s != ServoState::fault) {
+    if (const auto node = heartbeat_.firstTimedOut(now))
+      triggerStop(StopReason::heartbeat_timeout, jointOfNode(*node), config_.drive_fault_stop);
+  }
+  computeCommands(now);
+  stop_sent_pending_ = false;
+  sendCommands();
+  const Nanos wait_begin = monotonicNow();
+  waitForTpdos(now);
+  const Nanos wait_end = monotonicNow();
+  checkFeedback(now);
+  if (stop_sent_pending_) {
+    // A stop decided from this cycle's feedback goes out now: the RPDOs are
+    // synchronous, so these replace the ones sent before and act at the next
+    // SYNC instead of one cycle later.
+    computeCommands(now);
+    sendCommands();
+    stop_sent_pending_ = false;
+  }
+  stats_.compute.add((monotonicNow() - begin) - (wait_end - wait_begin));
+}
+
+void ServoLoop::drain(Nanos now) noexcept {
+  can::Frame f;
+  for (;;) {
+    const std::error_code ec = bus_.receive(f, 0);
+    if (ec == can::BusErrc::timeout) return;
+    if (ec) {
+      handleBusError(ec, now);
+      if (ec == can::BusErrc::closed) return;
+      continue;
+    }
+    dispatch(f, now, false);
+  }
+}
+
+void ServoLoop::handleBusError(std::error_code ec, Nanos /*now*/) noexcept {
+  ++stats_.counters.bus_errors;
+  if (ec == can::BusErrc::bus_off || ec == can::BusErrc::closed) {
+    const ServoState s = state();
+    if (s == ServoState::running || s == ServoState::enabling || s == ServoState::stopping)
+      triggerStop(StopReason::bus_error, -1, StopMode::quick_stop);
+  }
+}
+
+void ServoLoop::dispatch(const can::Frame& f, Nanos /*now*/, bool in_wait) noexcept {
+  const canopen::Classified c = canopen::classify(f);
+  const int joint = jointOfNode(c.node);
+  const ServoState s = state();
+  const bool active =
+      s == ServoState::running || s == ServoState::enabling || s == ServoState::stopping;
+  switch (c.service) {
+    case canopen::Service::tpdo1: {
+      if (joint < 0) break;
+      DriveView& d = drives_[static_cast<std::size_t>(joint)];
+      if (!in_wait || d.fresh) {
+        ++stats_.counters.late_tpdos;  // from an earlier SYNC: stale, not used
+        return;
+      }
+      const auto fb = canopen::decodeTpdo(f);
+      if (!fb) {
+        ++stats_.counters.unexpected_frames;
+        return;
+      }
+      d.fresh = true;
+      ++fresh_count_;
+      d.statusword = fb->statusword;
+      d.state = canopen::cia402::decodeStatusword(fb->statusword);
+      d.actual_counts = fb->actual_position;
+      d.actual_rad =
+          config_.joints[static_cast<std::size_t>(joint)].scale.toRadians(fb->actual_position);
+      return;
+    }
+    case canopen::Service::heartbeat: {
+      const auto st = heartbeat_.onFrame(f);
+      if (st == canopen::NmtState::boot_up && active && joint >= 0)
+        triggerStop(StopReason::node_reboot, joint, config_.drive_fault_stop);
+      return;
+    }
+    case canopen::Service::emcy: {
+      const auto e = canopen::parseEmcy(f);
+      if (!e || e->isReset() || joint < 0) return;
+      if (active && report_.reason == StopReason::none) {
+        report_.emcy = *e;
+        triggerStop(StopReason::emcy, joint, config_.drive_fault_stop);
+      }
+      return;
+    }
+    case canopen::Service::sync:
+    case canopen::Service::rpdo1:
+    case canopen::Service::nmt:
+      return;  // another master's traffic or our own echo on a shared medium
+    default:
+      ++stats_.counters.unexpected_frames;
+      return;
+  }
+}
+
+void ServoLoop::holdAtActual() noexcept {
+  JointVector q{};
+  for (std::size_t i = 0; i < config_.joint_count; ++i) q[i] = drives_[i].actual_rad;
+  limiter_.reset(q);
+}
+
+void ServoLoop::computeCommands(Nanos now) noexcept {
+  const std::size_t n = config_.joint_count;
+  const ServoState s = state();
+  switch (s) {
+    case ServoState::enabling:
+      for (std::size_t i = 0; i < n; ++i) {
+        DriveView& d = drives_[i];
+        d.controlword =
+            canopen::cia402::stepTowardEnabled(d.state, d.controlword, config_.allow_fault_reset);
+        d.target_counts = d.actual_counts;  // hold where the drive is
+      }
+      return;
+    case ServoState::running: {
+      if (stop_requested_.load(std::memory_order_relaxed)) {
+        triggerStop(StopReason::requested, -1, StopMode::decelerate);
+        computeCommands(now);
+        return;
+      }
+      if (!link_up_.load(std::memory_order_relaxed) &&
+          limiter_.maxSpeed() > config_.moving_velocity) {
+        triggerStop(StopReason::vision_link_lost, -1, config_.link_loss_stop);
+        computeCommands(now);
+        return;
+      }
+      last_plan_time_ = now - stream_start_ + config_.lead_cycles * config_.period;
+      JointVector desired = limiter_.position();
+      if (!source_.sample(last_plan_time_, desired)) desired = limiter_.position();
+      limiter_.step(desired);
+      break;
+    }
+    case ServoState::stopping:
+      if (report_.mode == StopMode::decelerate) {
+        if (limiter_.decelerate()) state_.store(ServoState::stopped, std::memory_order_release);
+      } else {
+        bool all_stopped = true;
+        for (std::size_t i = 0; i < n; ++i)
+          all_stopped = all_stopped && drives_[i].state != PowerState::operation_enabled;
+        if (all_stopped) state_.store(ServoState::stopped, std::memory_order_release);
+      }
+      break;
+    case ServoState::stopped:
+    case ServoState::fault:
+    case ServoState::idle:
+      break;
+  }
+  const bool quick =
+      (s == ServoState::stopping || s == ServoState::stopped || s == ServoState::fault) &&
+      report_.mode == StopMode::quick_stop;
+  const JointVector& q = limiter_.position();
+  for (std::size_t i = 0; i < n; ++i) {
+    DriveView& d = drives_[i];
+    d.controlword = quick ? cw::kQuickStop : cw::kEnableOperation;
+    if (!quick) d.target_counts = config_.joints[i].scale.toCounts(q[i]);
+  }
+  history_[cycle_ % history_.size()] = q;
+}
+
+void ServoLoop::sendCommands() noexcept {
+  if (bus_.send(canopen::syncFrame())) ++stats_.counters.send_errors;
+  for (std::size_t i = 0; i < config_.joint_count; ++i) {
+    DriveView& d = drives_[i];
+    const std::error_code ec =
+        bus_.send(canopen::encodeRpdo(config_.joints[i].node_id, {d.controlword, d.target_counts}));
+    if (ec) {
+      ++stats_.counters.send_errors;
+      if (ec == can::BusErrc::bus_off) handleBusError(ec, 0);
+    }
+  }
+  if (report_.reason != StopReason::none && report_.stop_cycle == 0) report_.stop_cycle = cycle_;
+}
+
+void ServoLoop::waitForTpdos(Nanos now) noexcept {
+  for (std::size_t i = 0; i < config_.joint_count; ++i) drives_[i].fresh = false;
+  fresh_count_ = 0;
+  const Nanos deadline = monotonicNow() + config_.tpdo_wait;
+  can::Frame f;
+  while (fresh_count_ < config_.joint_count) {
+    // Past the deadline still take what is already queued (poll): a
+    // descheduled servo thread must not miss TPDOs that did arrive.
+    const Nanos left = std::max<Nanos>(deadline - monotonicNow(), 0);
+    const std::error_code ec = bus_.receive(f, left);
+    if (ec == can::BusErrc::timeout) break;
+    if (ec) {
+      handleBusError(ec, now);
+      if (ec == can::BusErrc::closed || left == 0) break;
+      continue;
+    }
+    dispatch(f, now, true);
+  }
+}
+
+void ServoLoop::checkFeedback(Nanos now) noexcept {
+  const std::size_t n = config_.joint_count;
+  const ServoState s = state();
+  for (std::size_t i = 0; i < n; ++i) {
+    DriveView& d = drives_[i];
+    if (d.fresh) {
+      d.missed = 0;
+      continue;
+    }
+    ++d.missed;
+    ++stats_.counters.missed_tpdos;
+    if ((s == ServoState::running || s == ServoState::stopping || s == ServoState::enabling) &&
+        d.missed >= config_.tpdo_missing_cycles && report_.reason == StopReason::none) {
+      report_.missed_cycles = d.missed;
+      triggerStop(StopReason::tpdo_missing, static_cast<int>(i), config_.drive_fault_stop);
+    }
+  }
+  if (s == ServoState::enabling) {
+    bool all = fresh_count_ == n;
+    for (std::size_t i = 0; i < n && all; ++i)
+      all = drives_[i].state == PowerState::operation_enabled;
+    if (all && report_.reason == StopReason::none) {
+      enabled_cycle_ = cycle_;
+      enabled_at_ = monotonicNow();
+      holdAtActual();
+      stream_start_ = now;
+      source_.begin(limiter_.position());
+      for (auto& h : history_) h = limiter_.position();
+      state_.store(ServoState::running, std::memory_order_release);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const DriveView& d = drives_[i];
+      if (d.fresh && d.state == PowerState::fault && !config_.allow_fault_reset &&
+          report_.reason == StopReason::none) {
+        report_.statusword = d.statusword;
+        triggerStop(StopReason::drive_fault, static_cast<int>(i), StopMode::quick_stop);
+        state_.store(ServoState::fault, std::memory_order_release);
+        return;
+      }
+    }
+    if (++enabling_cycles_ > static_cast<std::uint64_t>(config_.enable_timeout_cycles) &&
+        report_.reason == StopReason::none) {
+      int stuck = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (drives_[i].state != PowerState::operation_enabled) {
+          stuck = static_cast<int>(i);
+          break;
+        }
+      report_.statusword = drives_[static_cast<std::size_t>(stuck)].statusword;
+      triggerStop(StopReason::enable_timeout, stuck, StopMode::quick_stop);
+      state_.store(ServoState::fault, std::memory_order_release);
+    }
+    return;
+  }
+  if (s != ServoState::running &&
+      !(s == ServoState::stopping && report_.mode == StopMode::decelerate))
+    return;
+  // Following error: the actual position at this SYNC against the reference
+  // meant for this moment, which was sent lead_cycles ago.
+  const std::size_t back = static_cast<std::size_t>(config_.lead_cycles);
+  const JointVector& expected = history_[(cycle_ + history_.size() - back) % history_.size()];
+  for (std::size_t i = 0; i < n; ++i) {
+    const DriveView& d = drives_[i];
+    if (!d.fresh || report_.reason != StopReason::none) continue;
+    if (d.state != PowerState::operation_enabled) {
+      report_.statusword = d.statusword;
+      triggerStop(StopReason::drive_fault, static_cast<int>(i), config_.drive_fault_stop);
+      continue;
+    }
+    const double err = d.actual_rad - expected[i];
+    if ((d.statusword & sw::kFollowingError) || std::abs(err) > config_.following_error_limit) {
+      report_.statusword = d.statusword;
+      report_.following_error = err;
+      triggerStop(StopReason::following_error, static_cast<int>(i), config_.drive_fault_stop);
+    }
+  }
+}
+
+void ServoLoop::triggerStop(StopReason reason, int joint, StopMode mode) noexcept {
+  if (report_.reason != StopReason::none && report_.reason != reason) {
+    // Keep the first cause; a later one may still need the harder stop.
+    if (mode == StopMode::quick_stop) report_.mode = StopMode::quick_stop;
+    return;
+  }
+  if (report_.reason == reason && report_.detected_cycle != 0) return;
+  report_.reason = reason;
+  report_.mode = mode;
+  report_.joint = joint;
+  report_.node = joint >= 0 ? config_.joints[static_cast<std::size_t>(joint)].node_id : 0;
+  report_.detected_cycle = cycle_;
+  if (joint >= 0 && report_.statusword == 0)
+    report_.statusword = drives_[static_cast<std::size_t>(joint)].statusword;
+  const ServoState s = state();
+  if (s == ServoState::running || s == ServoState::enabling)
+    state_.store(ServoState::stopping, std::memory_order_release);
+  stop_sent_pending_ = true;
+}
+
+}  // namespace tt::servo
