@@ -1,0 +1,95 @@
+// libFuzzer target: arbitrary bytes as a link stream, split into chunks the
+// input chooses, through the frame decoder, Envelope parsing, the consumer's
+// protocol rules, observation validation and clock conversion -- the path
+// every byte from the network takes in the consumer. Traps on any broken
+// invariant; sanitizers catch the rest.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "tt/v1/link.pb.h"
+#include "tt/wire/clock_sync.hpp"
+#include "tt/wire/framing.hpp"
+#include "tt/wire/observation.hpp"
+#include "tt/wire/validation.hpp"
+
+namespace {
+void require(bool condition) {
+  if (!condition) __builtin_trap();
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return 0;
+  // First byte: chunk size of the stream split; second: clock offset seed.
+  const std::size_t chunk = 1 + data[0] % 64;
+  const tt::Nanos offset = (static_cast<tt::Nanos>(data[1]) - 128) * 37'000'000'123LL;
+  std::span<const std::uint8_t> stream(data + 2, size - 2);
+
+  constexpr std::size_t kMax = 4096;
+  static tt::wire::FrameDecoder decoder(kMax);
+  decoder.reset();
+  tt::wire::ConsumerProtocol protocol;
+  tt::wire::ClockOffsetEstimator estimator;
+  tt::wire::Observation last{};
+  bool have_last = false;
+  tt::v1::Envelope env;
+  const tt::wire::ValidationLimits limits;
+
+  while (!stream.empty()) {
+    const std::size_t n = chunk < stream.size() ? chunk : stream.size();
+    std::span<const std::uint8_t> input = stream.first(n);
+    stream = stream.subspan(n);
+    std::span<const std::uint8_t> payload;
+    while (true) {
+      const auto status = decoder.next(input, payload);
+      if (status == tt::wire::DecodeStatus::kNeedMore) {
+        require(input.empty());
+        break;
+      }
+      if (status != tt::wire::DecodeStatus::kFrame) return 0;  // the consumer closes here
+      require(payload.size() <= kMax);
+      if (!env.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) return 0;
+      const auto verdict = protocol.onMessage(env);
+      if (tt::wire::closesConnection(verdict)) return 0;
+      if (verdict != tt::wire::Verdict::kAccept) continue;
+      if (env.has_pong()) {
+        const auto& p = env.pong();
+        estimator.add({p.t1_ns(), p.t2_ns(), p.t3_ns(), p.t3_ns()});
+      }
+      if (env.has_hello()) {
+        (void)tt::wire::checkHello(env.hello().schema_version(), env.hello().role(),
+                                   env.hello().node_name().size(), tt::v1::ROLE_PRODUCER);
+      }
+      if (!env.has_observation()) continue;
+      tt::wire::Observation obs;
+      if (!tt::wire::fromProto(env.observation(), obs)) continue;
+      require(obs.num_centres <= tt::wire::kMaxCameras);
+      const tt::Nanos now = 1'000'000'000'000LL;
+      if (tt::wire::checkObservation(obs, have_last ? &last : nullptr, now, limits) !=
+          tt::wire::Verdict::kAccept) {
+        continue;
+      }
+      tt::Nanos local = 0;
+      if (!tt::wire::toLocalTime(obs.capture_time, offset, local)) continue;
+      require(local + offset == obs.capture_time);
+      last = obs;
+      have_last = true;
+      // An accepted observation re-encodes and decodes to itself.
+      tt::v1::Envelope again;
+      tt::wire::toProto(obs, *again.mutable_observation());
+      std::uint8_t frame[kMax + 8];
+      const std::size_t len = tt::wire::encodeFrame(again, frame, sizeof frame, kMax);
+      require(len > 0);
+      tt::wire::FrameDecoder check(kMax);
+      std::span<const std::uint8_t> in(frame, len);
+      std::span<const std::uint8_t> out;
+      require(check.next(in, out) == tt::wire::DecodeStatus::kFrame && in.empty());
+      tt::v1::Envelope parsed;
+      require(parsed.ParseFromArray(out.data(), static_cast<int>(out.size())));
+      tt::wire::Observation round;
+      require(tt::wire::fromProto(parsed.observation(), round) && round == obs);
+    }
+  }
+  return 0;
+}
