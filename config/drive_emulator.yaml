@@ -34,7 +34,7 @@ drive_emulator:
     brake_when_disabled: true      # the holding brake engages when the power stage is off
     following_error_window_rad: 0.15  # 0x6065 (joint side; 0 = off); the master stops at 0.1
     following_error_timeout_ms: 10    # 0x6066: over the window this long = fault (EMCY 0x8611)
-    quick_stop_deceleration_rad_s2: 100.0  # 0x6085 (joint side), also the fault reaction ramp
+    quick_stop_deceleration_rad_s2: 50.0  # 0x6085 (joint side), also the fault reaction ramp; within peak torque
 
   # Per-joint changes to `drive` (any of its keys), by node id: heavier links
   # near the shoulder.

@@ -7,5 +7,19 @@ if(TARGET tt_drive_sim)
       sdo_server_test.cpp
       power_state_machine_test.cpp
       joint_dynamics_test.cpp
+      drive_test.cpp
+      emulator_test.cpp
     DEPS tt_drive_sim)
+endif()
+
+# drive_emulator on vcan0 inside user-mode Linux (skips when UML is absent).
+if(TARGET drive_emulator)
+  tt_test(tt_drive_sim_uml_tests
+    SOURCES uml_vcan_test.cpp
+    DEPS tt_drive_sim
+    LABELS integration
+    TIMEOUT 300)
+  target_compile_definitions(tt_drive_sim_uml_tests PRIVATE
+    DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>")
+  add_dependencies(tt_drive_sim_uml_tests drive_emulator)
 endif()

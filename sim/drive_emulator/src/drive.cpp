@@ -166,8 +166,12 @@ void Drive::buildDictionary(const DriveConfig& c) {
       static_cast<double>(j.counts_per_rev) / (2.0 * std::numbers::pi);
   std::int64_t qs_decel = c.quick_stop_deceleration;
   if (qs_decel == 0) {
-    // From full speed to rest in 50 ms: well inside what the current allows.
-    qs_decel = roundToInt(j.max_motor_speed_rad_s * counts_per_motor_rad / 0.05);
+    // Half the peak torque over the total inertia: a ramp the current
+    // controller can follow with margin for friction.
+    const double inertia =
+        j.motor_inertia_kgm2 + j.load_inertia_kgm2 / (j.gear_ratio * j.gear_ratio);
+    qs_decel = roundToInt(0.5 * j.torque_constant_nm_per_a * j.peak_current_a / inertia *
+                          counts_per_motor_rad);
   }
   od_.addNumber(0x6007, 0, i16, rw, 3, "abort connection option code", PdoMapping::none, 0, 3);
   od_.addNumber(0x603F, 0, u16, ro, 0, "error code", PdoMapping::tx);
@@ -542,7 +546,10 @@ void Drive::controlTick(double h, Nanos t) noexcept {
       const double period = static_cast<double>(interpolationPeriod());
       const double frac = std::clamp(static_cast<double>(t - segment_start_) / period, 0.0, 1.0);
       demand_ = segment_from_ + (target_ - segment_from_) * frac;
-      demand_velocity_ = frac < 1.0 ? (target_ - segment_from_) / (period * 1e-9) : 0.0;
+      // Feed-forward of the segment for every tick that overlaps it (the
+      // tick ending exactly at the segment's end included).
+      const bool in_segment = static_cast<double>(t - segment_start_) - h * 1e9 < period;
+      demand_velocity_ = in_segment ? (target_ - segment_from_) / (period * 1e-9) : 0.0;
     } else {
       demand_velocity_ = 0;  // no mode: hold
     }
