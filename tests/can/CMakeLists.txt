@@ -6,3 +6,8 @@ tt_test(tt_servo_tests SOURCES servo_unit_test.cpp DEPS tt_servo)
 if(TARGET tt_drive_sim)
   tt_test(tt_servo_sim_tests SOURCES servo_sim_test.cpp DEPS tt_servo tt_drive_sim)
 endif()
+if(TARGET tt_drive_sim)
+  tt_test(tt_servo_safety_tests SOURCES servo_safety_test.cpp DEPS tt_servo tt_drive_sim)
+  # A separate binary: tt_alloc_counter replaces the global operator new.
+  tt_test(tt_servo_alloc_tests SOURCES servo_alloc_test.cpp DEPS tt_servo tt_drive_sim tt_alloc_counter)
+endif()

@@ -58,10 +58,10 @@ StartupResult ServoLoop::configure() {
       if (e && !e->isReset()) emcy[c.node] = *e;
     }
   };
-  // Discard anything queued before the start-up (old traffic).
+  // What is queued from before the start-up (boot-ups, an EMCY of a drive
+  // that faulted) still tells us about the drives.
   can::Frame f;
-  while (!bus_.receive(f, 0)) {
-  }
+  while (!bus_.receive(f, 0)) onFrame(f);
   if (config_.reset_nodes) {
     if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::reset_node, 0)))
       return fail("cannot send NMT reset: " + ec.message());
