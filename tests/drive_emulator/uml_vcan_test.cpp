@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -27,6 +28,46 @@ std::vector<Frame> framesWithId(const std::vector<LoggedFrame>& log, std::uint32
   for (const auto& l : log)
     if (l.frame.id == id) out.push_back(l.frame);
   return out;
+}
+
+struct CommandResult {
+  int status = -1;
+  std::string output;
+};
+
+CommandResult run(const std::string& command) {
+  CommandResult r;
+  std::FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int raw = pclose(p);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+const std::string kUmlRun = kSource + "/scripts/uml_run.sh";
+
+TEST(UmlRun, SkipsWithExitCode77WhenUserModeLinuxIsAbsent) {
+  const CommandResult r = run("TT_UML_BIN=/nonexistent/linux.uml " + kUmlRun + " true");
+  EXPECT_EQ(r.status, 77);
+  EXPECT_NE(r.output.find("SKIP"), std::string::npos) << r.output;
+}
+
+TEST(UmlRun, RejectsBadUsage) {
+  EXPECT_EQ(run(kUmlRun).status, 2);
+  EXPECT_EQ(run(kUmlRun + " --timeout soon true").status, 2);
+  EXPECT_EQ(run(kUmlRun + " --frobnicate true").status, 2);
+}
+
+TEST(UmlRun, ReturnsTheGuestCommandsStatusAndOutput) {
+  const CommandResult r =
+      run(kUmlRun +
+          " --timeout 240 -- sh -c 'ip -details link show vcan0 | grep -q vcan && "
+          "echo guest-has-vcan0; exit 3'");
+  if (r.status == 77) GTEST_SKIP() << "user-mode Linux is not installed";
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("guest-has-vcan0"), std::string::npos) << r.output;
 }
 
 TEST(DriveEmulatorOnVcan, AnswersNmtSdoAndSyncUnderUserModeLinux) {
