@@ -10,6 +10,10 @@ if(TARGET tt_drive_sim)
       drive_test.cpp
       emulator_test.cpp
     DEPS tt_drive_sim)
+  # Own binary: tt_alloc_counter replaces the global operator new.
+  tt_test(tt_drive_sim_noalloc_tests
+    SOURCES no_allocation_test.cpp
+    DEPS tt_drive_sim tt_alloc_counter)
 endif()
 
 # drive_emulator on vcan0 inside user-mode Linux (skips when UML is absent).

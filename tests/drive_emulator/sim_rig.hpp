@@ -52,6 +52,14 @@ class SimRig {
     return out;
   }
 
+  /// Discards what the drives sent; returns how many frames (no allocation).
+  std::size_t drainCount() {
+    std::size_t n = 0;
+    can::Frame f;
+    while (!master_->receive(f, 0)) ++n;
+    return n;
+  }
+
   /// Moves time on and lets the drives step (heartbeats, dynamics).
   void advance(Nanos dt, Nanos step = kNanosPerMilli) {
     const Nanos end = clock_.now() + dt;
