@@ -1,0 +1,63 @@
+# World simulator (sim/world, world_sim): the serves it launches from the
+# opponent's side, how it writes their truth, and how it scores the robot's
+# returns from the logged drive feedback. World frame of DESIGN.md section 3
+# (origin at the centre of the table surface, +x toward the robot, +z up),
+# SI units, radians. Loaded by tt::world::loadWorldConfig; unknown keys are
+# rejected.
+
+world:
+  # Ball physics (flight, table bounce, racket rebound): the same file the
+  # motion node's estimator uses, so prediction and truth share one model
+  # (its serve: section is not used here; the ranges below are).
+  ball_config: ball.yaml
+  # The arm model that turns logged joint positions into racket poses (FK).
+  robot_config: robot.yaml
+  # Serve i uses the generator seed derived from (seed, i): same seed, same rally.
+  seed: 20261213
+  # The README's main job plays 50 serves.
+  serves: 50
+  # One launch every serve_interval_s on the world clock: long enough for the
+  # ball to reach the robot (about 0.6-0.9 s), the return to land, and the arm
+  # to recover to its ready posture before the next ball.
+  serve_interval_s: 3.0
+  # Truth samples per second written for the synthetic cameras (125 fps, so a
+  # multiple gives exact frame times) and for scoring.
+  truth_rate_hz: 1000.0
+  # Truth is written for this long after each launch (incoming flight only;
+  # the returned flight is computed by the contact model).
+  truth_duration_s: 1.2
+
+  serve:
+    # Launch box behind and above the opponent's end line (x < -1.37).
+    x: [-1.55, -1.40]
+    y: [-0.30, 0.30]
+    z: [0.20, 0.35]
+    # A launcher-like, medium-paced ball (m/s) aimed slightly up over the net.
+    speed: [4.5, 6.5]
+    elevation: [0.05, 0.25]
+    # Heading from +x toward +y: keeps the bounce on the robot's half.
+    azimuth: [-0.10, 0.10]
+    # rad/s; > 0 topspin. A moderate spread around a flat ball.
+    topspin: [-60.0, 60.0]
+    sidespin: [-20.0, 20.0]
+    # The paper's stroke plane (section 5); the ball must reach it this high.
+    stroke_plane_x: 1.25
+    min_height_at_plane: 0.08
+    max_attempts: 5000
+
+  racket:
+    # The face as a disc around the racket frame origin: a blade is about
+    # 157 x 150 mm (ITTF leaves the size free), so 75 mm covers the face
+    # without its rim.
+    radius_m: 0.075
+
+  # A serve counts as reachable when its stroke point (the true ball at the
+  # stroke plane) lies within the arm's reach of the shoulder, less this margin.
+  reach_margin_m: 0.0
+
+  return:
+    # Aim point of the returns on the opponent's half, (x, y) on the surface:
+    # the middle of that half.
+    target: [-0.685, 0.0]
+    # Follow a returned ball at most this long before calling it lost.
+    flight_limit_s: 3.0

@@ -1,0 +1,44 @@
+// Settings of the world simulator, loaded from config/world.yaml: which ball
+// physics to use, the serve ranges and seed, how the truth is sampled, the
+// racket face and the target of the return.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "tt/ball/config.hpp"
+#include "tt/ball/serve.hpp"
+#include "tt/ball/trajectory.hpp"
+
+namespace tt::config {
+class Reader;
+}
+
+namespace tt::world {
+
+using Vec3 = tt::ball::Vec3;
+
+struct WorldConfig {
+  std::string ball_config_path;   ///< physics (flight, bounces, racket rebound)
+  std::string robot_config_path;  ///< arm model for the racket pose from joint angles
+  tt::ball::BallConfig ball{};    ///< loaded from ball_config_path
+  tt::ball::ServeRange serve{};   ///< the ranges of config/world.yaml, not ball.yaml's
+  std::uint64_t seed = 1;
+  int serve_count = 50;
+  double serve_interval_s = 3.0;       ///< time between launches (world clock)
+  double truth_rate_hz = 500.0;        ///< sampling of the written truth
+  double truth_duration_s = 1.5;       ///< length of each serve's truth after launch
+  double racket_radius_m = 0.075;      ///< the face is a disc of this radius around R's origin
+  double reach_margin_m = 0.0;         ///< reachable: |stroke point - shoulder| <= reach - margin
+  Vec3 target = Vec3(-0.8, 0.0, 0.0);  ///< where returns should land (opponent's half)
+  double return_flight_limit_s = 3.0;  ///< give up following a returned ball after this
+};
+
+/// Reads `world:` below `root`; `config_dir` resolves relative paths. Throws
+/// tt::config::ConfigError naming file, key and value.
+WorldConfig readWorldConfig(const tt::config::Reader& root, const std::string& config_dir);
+
+/// Loads the file (and the ball config it names), rejecting unknown keys.
+WorldConfig loadWorldConfig(const std::string& path);
+
+}  // namespace tt::world

@@ -1,0 +1,78 @@
+#include "tt/world/rally_summary.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tt::world {
+
+double quantile(std::vector<double> values, double p) {
+  if (values.empty()) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  std::sort(values.begin(), values.end());
+  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, values.size() - 1);
+  const double frac = pos - static_cast<double>(lo);
+  return values[lo] + frac * (values[hi] - values[lo]);
+}
+
+double median(std::vector<double> values) {
+  return quantile(std::move(values), 0.5);
+}
+
+RallySummary summarize(const std::vector<ServeOutcome>& outcomes) {
+  RallySummary s;
+  std::vector<double> landing;
+  std::vector<double> intercept;
+  for (const auto& o : outcomes) {
+    ++s.serves;
+    s.with_feedback += o.has_feedback ? 1 : 0;
+    s.reachable += o.reachable ? 1 : 0;
+    if (o.hit()) {
+      ++s.hit;
+      s.hit_reachable += o.reachable ? 1 : 0;
+      intercept.push_back(o.contact.hit->offset);
+    }
+    if (o.returned()) {
+      ++s.returned;
+      s.returned_reachable += o.reachable ? 1 : 0;
+      landing.push_back(o.ret->landing_error);
+    }
+  }
+  s.return_rate_reachable = s.reachable > 0
+                                ? static_cast<double>(s.returned_reachable) / s.reachable
+                                : std::numeric_limits<double>::quiet_NaN();
+  s.landing_error_median = median(landing);
+  s.landing_error_p90 = quantile(landing, 0.9);
+  s.intercept_error_median = median(intercept);
+  s.intercept_error_p90 = quantile(intercept, 0.9);
+  return s;
+}
+
+std::string formatSummary(const RallySummary& s) {
+  auto pct = [](int n, int of) { return of > 0 ? 100.0 * n / of : 0.0; };
+  std::string out;
+  out += fmt::format("serves                          {:5d}\n", s.serves);
+  out += fmt::format("  with drive feedback           {:5d}\n", s.with_feedback);
+  out += fmt::format("  reachable (stroke point)      {:5d}  {:5.1f} %\n", s.reachable,
+                     pct(s.reachable, s.serves));
+  out += fmt::format("hit                             {:5d}  ({} of the reachable)\n", s.hit,
+                     s.hit_reachable);
+  out += fmt::format(
+      "returned onto opponent's half   {:5d}  ({} of the reachable: {:5.1f} %, goal >= 95 %)\n",
+      s.returned, s.returned_reachable, pct(s.returned_reachable, s.reachable));
+  out += fmt::format(
+      "landing error to target         median {:6.1f} mm  p90 {:6.1f} mm  (goal median <= 150 "
+      "mm)\n",
+      1e3 * s.landing_error_median, 1e3 * s.landing_error_p90);
+  out += fmt::format(
+      "racket intercept error          median {:6.1f} mm  p90 {:6.1f} mm  (goal median <= 5 mm)\n",
+      1e3 * s.intercept_error_median, 1e3 * s.intercept_error_p90);
+  return out;
+}
+
+}  // namespace tt::world

@@ -1,0 +1,6 @@
+# The world simulator's tests (sim/world exists only when tools are built).
+if(TARGET tt_world_core)
+  tt_test(tt_world_tests
+    SOURCES contact_test.cpp return_test.cpp summary_test.cpp serve_test.cpp truth_file_test.cpp
+    DEPS tt_world_core tt_core LABELS unit)
+endif()
