@@ -11,6 +11,7 @@
 #include <boost/asio/write.hpp>
 #include <chrono>
 #include <cstring>
+#include <deque>
 #include <future>
 #include <map>
 #include <memory>
@@ -411,8 +412,26 @@ struct Consumer::Impl {
     s.socket.close(ignored);
     spdlog::info("link: connection {} from {} ('{}') closed: {}", s.id, s.address, s.name.data(),
                  why);
+    if (s.name[0] != '\0') {  // only producers that got past their hello
+      closed_peers.push_back(peerStats(s));
+      if (closed_peers.size() > kClosedPeersKept) closed_peers.pop_front();
+    }
     // Erase later: the session may be on the call stack of its own handler.
     asio::post(io, [this, id = s.id] { sessions.erase(id); });
+  }
+
+  static PeerStats peerStats(const Session& s) {
+    PeerStats p;
+    p.id = s.id;
+    p.name = s.name.data();
+    p.address = s.address;
+    p.state = s.closed ? LinkState::kStopped : s.state;
+    p.clock_valid = s.estimator.valid();
+    p.clock_offset = s.estimator.offset();
+    p.best_round_trip = s.estimator.bestRoundTrip();
+    p.sync_samples = s.estimator.accepted();
+    p.delivered = s.delivered;
+    return p;
   }
 
   ConsumerStats snapshot() const {
@@ -420,19 +439,10 @@ struct Consumer::Impl {
     bool any_ready = false;
     for (const auto& [id, s] : sessions) {
       if (s->closed) continue;
-      PeerStats p;
-      p.id = id;
-      p.name = s->name.data();
-      p.address = s->address;
-      p.state = s->state;
-      p.clock_valid = s->estimator.valid();
-      p.clock_offset = s->estimator.offset();
-      p.best_round_trip = s->estimator.bestRoundTrip();
-      p.sync_samples = s->estimator.accepted();
-      p.delivered = s->delivered;
       any_ready = any_ready || s->state == LinkState::kReady;
-      st.peers.push_back(std::move(p));
+      st.peers.push_back(peerStats(*s));
     }
+    st.closed_peers.assign(closed_peers.begin(), closed_peers.end());
     st.state = !running    ? LinkState::kStopped
                : any_ready ? LinkState::kReady
                            : LinkState::kListening;
@@ -461,6 +471,8 @@ struct Consumer::Impl {
   ObservationMailbox mailbox;
   ObservationCallback callback;
   std::map<std::uint32_t, std::shared_ptr<Session>> sessions;
+  static constexpr std::size_t kClosedPeersKept = 8;
+  std::deque<PeerStats> closed_peers;
   std::uint32_t next_session_id = 0;
   DeliveredObservation delivery;  // reused, so delivering allocates nothing
   tt::log::RateLimit drop_log;

@@ -96,12 +96,17 @@ void MotionNode::report(std::ostream& out) const {
     out << fmt::format("link: dropped/closed by rule:{} | framing errors {}\n", drops,
                        s.framing_errors);
   }
-  for (const auto& p : s.peers) {
+  auto peer_line = [&out](const link::PeerStats& p) {
     out << fmt::format(
         "link: producer '{}' {} {} | clock offset {:+.6f} s (producer minus motion), best round "
         "trip {:.1f} us, {} sync samples | delivered {}\n",
         p.name, p.address, link::toString(p.state), toSeconds(p.clock_offset),
         static_cast<double>(p.best_round_trip) * 1e-3, p.sync_samples, p.delivered);
+  };
+  for (const auto& p : s.peers) peer_line(p);
+  if (s.peers.empty() && !s.closed_peers.empty()) {
+    out << "link: last closed producer:\n";
+    peer_line(s.closed_peers.back());
   }
   if (recorder_) {
     out << fmt::format("recorder: {} entries to {} ({} write errors)\n", recorder_->written(),

@@ -47,8 +47,8 @@ struct ConsumerConfig {
 struct PeerStats {
   std::uint32_t id = 0;
   std::string name;
-  std::string address;  ///< "a.b.c.d:port"
-  LinkState state = LinkState::kHandshake;
+  std::string address;                      ///< "a.b.c.d:port"
+  LinkState state = LinkState::kHandshake;  ///< kStopped once closed
   bool clock_valid = false;
   Nanos clock_offset = 0;  ///< producer clock minus ours
   Nanos best_round_trip = 0;
@@ -72,7 +72,8 @@ struct ConsumerStats {
   /// Messages dropped or connections closed, by wire::Verdict.
   std::array<std::uint64_t, wire::kVerdictCount> by_verdict{};
   std::uint64_t framing_errors = 0;
-  std::vector<PeerStats> peers;  ///< current connections
+  std::vector<PeerStats> peers;         ///< current connections
+  std::vector<PeerStats> closed_peers;  ///< the last few closed ones, oldest first
 };
 
 /// Called on the I/O thread for each delivered observation; keep it short.
