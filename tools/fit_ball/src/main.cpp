@@ -1,0 +1,118 @@
+// tt_fit_ball: fits drag, linear bounce coefficients and the lab table height
+// to recorded flights by least squares and reports the residuals.
+//
+//   tt_fit_ball --data ../shared/data/mpi_ball_trajectories [--split fit|held-out|all]
+//   tt_fit_ball --csv my_flights.csv --spin-class no_spin
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include "tt/ball/config.hpp"
+#include "tt/ball_fit/dataset.hpp"
+#include "tt/ball_fit/fit.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Least-squares fit of ball flight and bounce coefficients to recorded flights"};
+  std::string data_dir;
+  std::string csv;
+  std::string spin_class = "unknown";
+  std::string config = std::string(TT_CONFIG_DIR) + "/ball.yaml";
+  std::string split = "fit";
+  std::string out_yaml;
+  int iterations = 12;
+  bool fix_table = false;
+  bool spin = false;
+  bool magnus = false;
+
+  std::string bounce = "linear";
+  app.add_option("--data", data_dir, "MPI data folder (four CSV files)");
+  app.add_option("--csv", csv, "one CSV file with columns [trajectory,]t,x,y,z");
+  app.add_option("--spin-class", spin_class, "label of --csv flights");
+  app.add_option("--config", config, "ball config with the starting values")
+      ->check(CLI::ExistingFile);
+  app.add_option("--split", split, "which flights to fit (MPI data)")
+      ->check(CLI::IsMember({"fit", "held-out", "all"}));
+  app.add_option("--iterations", iterations, "Gauss-Newton iterations")->check(CLI::Range(1, 200));
+  app.add_flag("--fix-table", fix_table, "keep the table height at its start value");
+  app.add_flag("--spin", spin, "fit a spin per flight (Magnus term)");
+  app.add_flag("--magnus", magnus, "with --spin, also fit the Magnus coefficient");
+  app.add_option("--bounce", bounce, "bounce model to fit")
+      ->check(CLI::IsMember({"linear", "spin"}));
+  app.add_option("--out", out_yaml, "write the fitted coefficients as YAML here");
+  CLI11_PARSE(app, argc, argv);
+  if (data_dir.empty() == csv.empty()) {
+    std::fprintf(stderr, "give exactly one of --data or --csv\n");
+    return 2;
+  }
+  try {
+    const tt::ball::BallConfig cfg = tt::ball::loadBallConfig(config);
+    const auto all = csv.empty() ? tt::ball_fit::loadMpiDataset(data_dir)
+                                 : tt::ball_fit::loadFlightsCsv(csv, spin_class);
+    std::vector<const tt::ball_fit::Flight*> chosen;
+    for (const auto& f : all) {
+      const bool held = tt::ball_fit::isHeldOut(f);
+      if (split == "all" || !csv.empty() || (split == "fit") != held) {
+        chosen.push_back(&f);
+      }
+    }
+    std::printf("fitting %zu of %zu flights (split %s)\n", chosen.size(), all.size(),
+                split.c_str());
+    tt::ball_fit::FitOptions opt;
+    opt.iterations = iterations;
+    opt.fit_table_z = !fix_table;
+    opt.fit_spin = spin;
+    opt.fit_magnus = magnus;
+    tt::ball::BallModel start = cfg.model;
+    start.bounce.kind =
+        bounce == "spin" ? tt::ball::BounceKind::kSpin : tt::ball::BounceKind::kLinear;
+    const auto rep = tt::ball_fit::fitFlights(
+        chosen, start, tt::ball_fit::LabFrame{}, opt,
+        [](int it, double rms, const tt::ball_fit::FitReport& r) {
+          const auto& k = r.model.bounce.linear.k;
+          const auto& b = r.model.bounce.linear.b;
+          std::printf(
+              "iteration %2d  rms %.2f mm  kd %.4f  km %.5f  K (%.4f %.4f %.4f)  "
+              "b (%.4f %.4f %.4f)  e %.4f  mu %.4f  table_z %.4f\n",
+              it, rms * 1e3, r.model.flight.drag_kd, r.model.flight.magnus_km, k.x(), k.y(), k.z(),
+              b.x(), b.y(), b.z(), r.model.bounce.spin.restitution, r.model.bounce.spin.friction,
+              r.frame.table_z);
+          std::fflush(stdout);
+        });
+    std::printf("\n%-26s %5s %9s %9s %9s %s\n", "flight", "n", "rms mm", "pre mm", "post mm",
+                spin ? "  spin rad/s" : "");
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      const auto& f = *chosen[i];
+      const auto& r = rep.flights[i];
+      std::printf("%-22s %3d %5zu %9.2f %9.2f %9.2f", f.source.c_str(), f.index, f.size(),
+                  r.rms * 1e3, r.rms_before_bounce * 1e3, r.rms_after_bounce * 1e3);
+      if (spin) {
+        std::printf("   (%.0f %.0f %.0f)", r.initial.spin.x(), r.initial.spin.y(),
+                    r.initial.spin.z());
+      }
+      std::printf("\n");
+    }
+    std::printf("overall rms %.2f mm\n", rep.rms * 1e3);
+    const auto& k = rep.model.bounce.linear.k;
+    const auto& b = rep.model.bounce.linear.b;
+    char text[1024];
+    std::snprintf(text, sizeof text,
+                  "# tt_fit_ball on %zu flights, rms %.2f mm\nflight:\n  drag_kd: %.5f\n"
+                  "  magnus_km: %.6f\nbounce:\n  model: %s\n  linear:\n"
+                  "    k: [%.5f, %.5f, %.5f]\n    b: [%.5f, %.5f, %.5f]\n"
+                  "  spin:\n    restitution: %.4f\n    friction: %.4f\nlab_table_z: %.5f\n",
+                  chosen.size(), rep.rms * 1e3, rep.model.flight.drag_kd,
+                  rep.model.flight.magnus_km, bounce.c_str(), k.x(), k.y(), k.z(), b.x(), b.y(),
+                  b.z(), rep.model.bounce.spin.restitution, rep.model.bounce.spin.friction,
+                  rep.frame.table_z);
+    std::printf("\n%s", text);
+    if (!out_yaml.empty()) {
+      std::ofstream(out_yaml) << text;
+      std::printf("wrote %s\n", out_yaml.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_fit_ball: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
