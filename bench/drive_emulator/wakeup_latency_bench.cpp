@@ -3,7 +3,9 @@
 // cycle (SYNC, 7 RPDOs, 7 TPDO-sized frames), as DESIGN.md section 9 quotes
 // for vcan under user-mode Linux. --bus sim measures the same loop on the
 // in-process SimBus (the host reference); --bus socketcan on vcan0 (inside
-// UML: scripts/uml_run.sh). Prints one table row: p50, p99, max in us.
+// UML: scripts/uml_run.sh). Prints one table row: wake-up p50, p99, max,
+// the time of the 15 sends, and overruns (a cycle ending past the next
+// deadline resynchronises the loop).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -48,13 +50,16 @@ int main(int argc, char** argv) {
   }
 
   std::vector<tt::Nanos> late(static_cast<std::size_t>(cycles));
+  std::vector<tt::Nanos> send_time(static_cast<std::size_t>(cycles));
+  int overruns = 0;
   const tt::Nanos period = tt::fromMillis(period_ms);
   std::uint64_t send_errors = 0;
   tt::can::Frame drain;
   tt::Nanos deadline = tt::monotonicNow() + period;
   for (int c = 0; c < cycles; ++c) {
     tt::sleepUntil(deadline);
-    late[static_cast<std::size_t>(c)] = tt::monotonicNow() - deadline;
+    const tt::Nanos woke = tt::monotonicNow();
+    late[static_cast<std::size_t>(c)] = woke - deadline;
     send_errors += static_cast<bool>(bus->send(tt::can::Frame::make(0x080, {})));
     for (std::uint32_t node = 1; node <= 7; ++node) {
       send_errors +=
@@ -68,17 +73,29 @@ int main(int argc, char** argv) {
       while (!sim_rx->receive(drain, 0)) {
       }
     }
+    const tt::Nanos done = tt::monotonicNow();
+    send_time[static_cast<std::size_t>(c)] = done - woke;
     deadline += period;
+    // A cycle that ends past the next deadline is an overrun: resynchronise
+    // (as a servo loop must) instead of letting the lateness pile up.
+    if (done > deadline) {
+      ++overruns;
+      deadline = done + period;
+    }
   }
   std::sort(late.begin(), late.end());
-  auto pct = [&](double p) {
-    return tt::toSeconds(late[static_cast<std::size_t>(p * static_cast<double>(late.size() - 1))]) *
-           1e6;
+  std::sort(send_time.begin(), send_time.end());
+  auto at = [](const std::vector<tt::Nanos>& v, double p) {
+    return tt::toSeconds(v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))]) * 1e6;
   };
-  std::printf("| bus | cycles | period ms | wake-up p50 us | p99 us | max us | send errors |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  std::printf("| %s | %d | %.1f | %.1f | %.1f | %.1f | %llu |\n", bus_kind.c_str(), cycles,
-              period_ms, pct(0.5), pct(0.99), pct(1.0),
+  auto pct = [&](double p) { return at(late, p); };
+  std::printf(
+      "| bus | cycles | period ms | wake-up p50 us | p99 us | max us | 15 sends p50 us | p99 us | "
+      "overruns | send errors |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %llu |\n",
+              bus_kind.c_str(), cycles, period_ms, pct(0.5), pct(0.99), pct(1.0),
+              at(send_time, 0.5), at(send_time, 0.99), overruns,
               static_cast<unsigned long long>(send_errors));
   return 0;
 }
