@@ -1,0 +1,51 @@
+// The real-time paths allocate nothing: a CLIK step, a whole stroke plan into
+// a preallocated trajectory, and the per-cycle reference lookup.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tt/kinematics/clik.hpp"
+#include "tt/kinematics/stroke.hpp"
+#include "tt/testing/alloc_counter.hpp"
+
+namespace tt::kinematics {
+namespace {
+
+TEST(NoAllocation, ClikStepStrokePlanAndReference) {
+  const ArmModel model = ArmModel::loadFile(std::string(TT_CONFIG_DIR) + "/robot.yaml");
+  const StrokeSettings settings;
+  StrokeWorkspace ws;
+  JointTrajectory traj(2000);
+  StrokeRequest request;
+  request.stroke_time = 0.364;
+  request.position = model.shoulderInWorld() * Vector3(-0.0265, 0.5239, -0.4420);
+  request.euler_zyz = {0.0149, 2.1323, -3.0552};
+  request.linear_velocity = {0.2149, 0.4015, -0.1514};
+  request.angular_velocity = {-3.2984, -0.5044, -3.5253};
+  ClikTarget target;
+  const Transform ready = racketPose(model, model.ready());
+  target.position = ready.translation() + Vector3(0.01, 0.0, 0.0);
+  target.rotation = ready.linear();
+  JointVector qd;
+  JointVector q;
+
+  tt::testing::AllocationScope scope;
+  const Result step =
+      clikStep(model, settings.clik, ws.clik, target, model.ready(), JointVector::Zero(), qd);
+  const Result plan = planStroke(model, settings, ws, request, traj);
+  JointVector q_ref, qd_ref;
+  for (int k = 0; k < 200; ++k) {
+    traj.reference(k * 0.003, q_ref, qd_ref);
+  }
+  const Result ik =
+      solvePose(model, settings.clik, PoseIkSettings{}, ws.clik,
+                racketPose(model, traj.position(traj.strike_index)), model.ready(), q);
+  EXPECT_EQ(scope.count(), 0U);
+  EXPECT_NE(step, Result::InvalidRequest);
+  EXPECT_EQ(plan, Result::Ok);
+  EXPECT_EQ(ik, Result::Ok);
+  EXPECT_TRUE(q_ref.allFinite());
+}
+
+}  // namespace
+}  // namespace tt::kinematics
