@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <random>
 
 #include "test_model.hpp"
@@ -97,31 +98,58 @@ TEST(Clik, NullSpaceMotionOverManyStepsHoldsThePoseWhilePhiFalls) {
   }
 }
 
-TEST(Clik, TracksATwistExactlyAwayFromLimits) {
+TEST(Clik, TracksATwistExactlyWhenNoBoundIsActive) {
   const ArmModel& model = testing::defaultArm();
   const ClikSettings settings;
   std::mt19937 rng(23);
   ClikWorkspace ws;
-  std::uniform_real_distribution<double> u(-0.05, 0.05);
-  int exact = 0;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const JointVector wide_lo = JointVector::Constant(-1e3);
+  const JointVector wide_hi = JointVector::Constant(1e3);
   for (int k = 0; k < 100; ++k) {
     const JointVector q = regularConfiguration(model, settings, rng);
-    const Transform pose = racketPose(model, q);
-    ClikTarget target;
-    target.position = pose.translation();
-    target.rotation = pose.linear();
-    target.velocity << u(rng), u(rng), u(rng), u(rng), u(rng), u(rng);
+    forwardKinematics(model, q, ws.fk);
+    racketJacobianWorld(ws.fk, ws.jacobian);
+    Twist sdot;
+    sdot << u(rng), u(rng), u(rng), u(rng), u(rng), u(rng);
     JointVector qd;
-    // From rest the acceleration bound allows a * dt per joint; such small
-    // twists fit inside it almost always.
-    const Result r = clikStep(model, settings, ws, target, q, JointVector::Zero(), qd);
-    if (r != Result::Ok) {
-      continue;  // a bound was active; covered by the limit tests
-    }
-    ++exact;
-    EXPECT_LT((ws.jacobian * qd - target.velocity).norm(), 1e-10);
+    ASSERT_EQ(solveRedundant(settings, ws.jacobian, sdot, nullSpaceVelocity(model, settings, q),
+                             wide_lo, wide_hi, ws, qd),
+              Result::Ok);
+    EXPECT_LT((ws.jacobian * qd - sdot).norm(), 1e-10);
+    // Without null-space motion the answer is the Moore-Penrose pseudoinverse.
+    JointVector qd_min;
+    solveRedundant(settings, ws.jacobian, sdot, JointVector::Zero(), wide_lo, wide_hi, ws, qd_min);
+    const JointVector pinv = ws.jacobian.completeOrthogonalDecomposition().pseudoInverse() * sdot;
+    EXPECT_LT((qd_min - pinv).norm(), 1e-9);
   }
-  EXPECT_GE(exact, 80);
+}
+
+TEST(Clik, HoldsAJointAtItsBoundAndSolvesTheTaskWithTheOthers) {
+  const ArmModel& model = testing::defaultArm();
+  const ClikSettings settings;
+  std::mt19937 rng(31);
+  ClikWorkspace ws;
+  const JointVector q = regularConfiguration(model, settings, rng);
+  forwardKinematics(model, q, ws.fk);
+  racketJacobianWorld(ws.fk, ws.jacobian);
+  Twist sdot;
+  sdot << 0.3, -0.2, 0.1, 0.5, -0.4, 0.2;
+  JointVector lo = JointVector::Constant(-1e3);
+  JointVector hi = JointVector::Constant(1e3);
+  JointVector free_qd;
+  solveRedundant(settings, ws.jacobian, sdot, JointVector::Zero(), lo, hi, ws, free_qd);
+  // Cap the joint that moves most at half its free speed.
+  int j = 0;
+  free_qd.cwiseAbs().maxCoeff(&j);
+  hi(j) = 0.5 * std::abs(free_qd(j));
+  lo(j) = -hi(j);
+  JointVector qd;
+  EXPECT_EQ(solveRedundant(settings, ws.jacobian, sdot, JointVector::Zero(), lo, hi, ws, qd),
+            Result::Limited);
+  EXPECT_NEAR(std::abs(qd(j)), hi(j), 1e-12);
+  // Six joints remain for a 6-D task: still met (up to the tiny forced damping).
+  EXPECT_LT((ws.jacobian * qd - sdot).norm(), 1e-4);
 }
 
 TEST(PoseIk, RoundTripsRandomPoses) {
