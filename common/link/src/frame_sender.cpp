@@ -1,5 +1,7 @@
 #include "frame_sender.hpp"
 
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <boost/asio/post.hpp>
 #include <boost/asio/write.hpp>
@@ -30,6 +32,28 @@ bool FrameSender::append(const std::uint8_t* data, std::size_t size) noexcept {
   {
     std::lock_guard lock(mutex_);
     if (socket_ == nullptr || ring_.size() - size_ < size) return false;
+    const auto now = std::chrono::steady_clock::now();
+    const bool sparse = now - last_direct_ > kDirectSendGap;
+    if (!writing_ && size_ == 0 && sparse) {
+      // Idle socket and sparse traffic: write straight from the caller's
+      // thread, saving the hand-over to the io thread (a wake-up, most of the
+      // latency). Dense traffic goes through the ring so the io thread writes
+      // it in batches (one syscall per frame would cap the rate). The fd
+      // stays open while we hold the mutex: closing detaches first.
+      last_direct_ = now;
+      const ssize_t n = ::send(socket_->native_handle(), data, size, MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (n == static_cast<ssize_t>(size)) {
+        bytes_sent_ += size;
+        return true;
+      }
+      if (n > 0) {
+        bytes_sent_ += static_cast<std::size_t>(n);
+        data += n;
+        size -= static_cast<std::size_t>(n);
+      }
+      // EAGAIN, a partial write or an error: the io thread takes over (and
+      // reports the error through the normal path).
+    }
     const std::size_t tail = (head_ + size_) % ring_.size();
     const std::size_t first = std::min(size, ring_.size() - tail);
     std::memcpy(ring_.data() + tail, data, first);

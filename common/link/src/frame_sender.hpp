@@ -6,6 +6,7 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -42,6 +43,8 @@ class FrameSender {
   bool writing_ = false;
   std::uint64_t generation_ = 0;  // bumped per attach/detach; stale writes ignore themselves
   boost::asio::ip::tcp::socket* socket_ = nullptr;
+  static constexpr std::chrono::microseconds kDirectSendGap{50};
+  std::chrono::steady_clock::time_point last_direct_{};
   std::uint64_t bytes_sent_ = 0;
 };
 
