@@ -22,6 +22,11 @@ drive_emulator:
     load_inertia_kgm2: 0.05        # joint side (reflected through gear_ratio^2)
     viscous_friction_nms: 0.5      # joint side, N m s/rad
     coulomb_friction_nm: 0.5       # joint side, N m
+    # The flexspline as a torsion spring between gear output and link (a
+    # size-20 harmonic drive is about 1-3e4 N m/rad); 0 = rigid gear. The
+    # encoder is on the motor, so 0x6064 does not see the twist.
+    torsional_stiffness_nm_per_rad: 1.5e4
+    torsional_damping_nms_per_rad: 5.0
     torque_constant_nm_per_a: 0.05
     rated_current_a: 3.0           # continuous
     peak_current_a: 9.0            # the current controller's limit

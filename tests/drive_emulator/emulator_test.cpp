@@ -52,6 +52,52 @@ TEST(EmulatorConfig, ShippedConfigMatchesCanYamlAndTheReadyPosture) {
   EXPECT_NEAR(emu.at(3).joint().positionCounts(), std::lround(ready[3] * k), 1.0);
 }
 
+TEST(EmulatorConfig, ShippedDrivesFollowTheTestTrajectoryOnTheirCompliantGears) {
+  const EmulatorConfig c = loadEmulatorConfig(kConfig);
+  ASSERT_GT(c.drives[0].joint.torsional_stiffness_nm_per_rad, 0.0);
+  SimRig rig(c);
+  std::vector<std::int32_t> hold;
+  for (std::uint8_t n = 1; n <= 7; ++n) {
+    rig.configureCsp(n);
+    hold.push_back(static_cast<std::int32_t>(rig.read(n, 0x6064, 0, 4)));
+  }
+  rig.send(0x000, {0x01, 0x00});
+  auto targets = [&](double q) {
+    std::vector<std::pair<std::uint8_t, std::int32_t>> t;
+    for (std::uint8_t n = 1; n <= 7; ++n) {
+      const double k = countsPerJointRad(c.drives[n - 1].joint);
+      t.emplace_back(n, hold[n - 1] + static_cast<std::int32_t>(std::lround(q * k)));
+    }
+    return t;
+  };
+  for (std::uint16_t cw : {0x06, 0x07, 0x0F, 0x0F}) rig.cycle(targets(0), cw);
+  // can.yaml's test trajectory: every joint q0 + 0.2 (1 - cos(2 pi t)) / 2 for 2 s.
+  std::vector<double> worst(7, 0.0);
+  std::vector<std::pair<std::uint8_t, std::int32_t>> previous = targets(0);
+  for (int cycle = 0; cycle < 667; ++cycle) {
+    const double q = 0.2 * (1 - std::cos(2 * std::numbers::pi * cycle * 0.003)) / 2;
+    const auto now = targets(q);
+    const auto frames = rig.cycle(now, 0x0F);
+    for (std::uint8_t n = 1; n <= 7; ++n) {
+      const auto t = SimRig::find(frames, 0x180u + n);
+      ASSERT_TRUE(t);
+      ASSERT_EQ(can::getU16(&t->data[0]) & 0x6F, 0x27) << "node " << int(n) << " cycle " << cycle;
+      const double k = countsPerJointRad(c.drives[n - 1].joint);
+      const auto pos = static_cast<std::int32_t>(can::getU32(&t->data[2]));
+      if (cycle > 2) {
+        worst[n - 1] = std::max(worst[n - 1], std::abs(pos - previous[n - 1].second) / k);
+      }
+    }
+    previous = now;
+  }
+  for (std::uint8_t n = 1; n <= 7; ++n) {
+    EXPECT_LT(worst[n - 1], 2e-3) << "node " << int(n);  // rad, motor side
+    // The link itself lags the motor by the flexspline's twist only.
+    EXPECT_LT(std::abs(rig.drive(n).joint().twist()), 1e-3) << "node " << int(n);
+    EXPECT_EQ(rig.drive(n).counters().emcys_sent, 0u);
+  }
+}
+
 class ConfigErrors : public ::testing::Test {
  protected:
   std::string write(const std::string& from, const std::string& to) {

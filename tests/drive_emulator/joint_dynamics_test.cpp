@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace tt::drive_sim {
 namespace {
@@ -147,6 +148,86 @@ TEST(JointDynamics, SustainedOverloadTripsI2t) {
   ASSERT_TRUE(j.overCurrent());
   // (9^2 - 3^2) A^2 * t = 5 A^2 s  =>  t = 5 / 72 s, plus the current rise.
   EXPECT_NEAR(t, 5.0 / 72.0, 0.003);
+}
+
+}  // namespace
+}  // namespace tt::drive_sim
+
+namespace tt::drive_sim {
+namespace {
+
+JointParams compliantParams() {
+  JointParams p;
+  p.torsional_stiffness_nm_per_rad = 1.5e4;
+  p.torsional_damping_nms_per_rad = 2.0;
+  p.coulomb_friction_nm = 0.0;  // keep the oscillation linear
+  p.viscous_friction_nms = 0.5;
+  p.load_inertia_kgm2 = 0.05;
+  p.substep_s = 2e-5;
+  return p;
+}
+
+TEST(JointDynamicsCompliant, LinkRingsAtTheSpringFrequencyWhenTheBrakeCatchesIt) {
+  const JointParams p = compliantParams();
+  JointDynamics j(p);
+  j.advance(0.03, true, 1e9, 0.0);  // accelerate hard, twisting the flexspline
+  ASSERT_GT(std::abs(j.jointVelocity()), 0.5);
+  // Power off: the brake holds the motor; the link oscillates on the spring.
+  // Motor fixed: J_l x'' + (c + b) x' + k x = 0.
+  std::vector<double> crossings;
+  double prev = j.twist();
+  double t = 0;
+  const double h = 2e-5;
+  while (t < 0.3 && crossings.size() < 9) {
+    j.advance(h, false, 0, 0);
+    t += h;
+    const double now = j.twist();
+    if ((prev < 0) != (now < 0)) crossings.push_back(t - h * now / (now - prev));
+    prev = now;
+  }
+  ASSERT_GE(crossings.size(), 9u);
+  const double period = (crossings[8] - crossings[0]) / 4.0;
+  const double k = p.torsional_stiffness_nm_per_rad;
+  const double c = p.torsional_damping_nms_per_rad + p.viscous_friction_nms;
+  const double wn = std::sqrt(k / p.load_inertia_kgm2);
+  const double zeta = c / (2.0 * std::sqrt(k * p.load_inertia_kgm2));
+  const double expected = 2.0 * std::numbers::pi / (wn * std::sqrt(1.0 - zeta * zeta));
+  EXPECT_NEAR(period, expected, 0.01 * expected);
+}
+
+TEST(JointDynamicsCompliant, AStiffFlexsplineBehavesLikeTheRigidGear) {
+  JointParams rigid = compliantParams();
+  rigid.torsional_stiffness_nm_per_rad = 0.0;
+  JointParams stiff = compliantParams();
+  stiff.torsional_stiffness_nm_per_rad = 1e6;
+  stiff.torsional_damping_nms_per_rad = 200.0;
+  JointDynamics a(rigid);
+  JointDynamics b(stiff);
+  const double target = 0.3 * countsPerJointRad(rigid);
+  double worst = 0;
+  for (int k = 0; k < 3000; ++k) {
+    a.advance(1e-4, true, target, 0.0);
+    b.advance(1e-4, true, target, 0.0);
+    worst = std::max(worst, std::abs(a.jointAngle() - b.jointAngle()));
+  }
+  EXPECT_LT(worst, 2e-3);  // rad, over a 0.3 rad move
+  EXPECT_NEAR(b.positionCounts(), target, 3.0);
+  EXPECT_NEAR(b.twist(), 0.0, 1e-5);  // at rest, no torque through the spring
+}
+
+TEST(JointDynamicsCompliant, CascadeStaysStableOnTheCompliantLinkAndSettles) {
+  for (double load : {0.005, 0.05, 0.3}) {
+    JointParams p = compliantParams();
+    p.load_inertia_kgm2 = load;
+    p.torsional_damping_nms_per_rad = 5.0;
+    p.coulomb_friction_nm = 0.5;
+    JointDynamics j(p);
+    const double target = 0.2 * countsPerJointRad(p);
+    for (int k = 0; k < 10000; ++k) j.advance(1e-4, true, target, 0.0);
+    EXPECT_NEAR(j.positionCounts(), target, 3.0) << "load " << load;
+    EXPECT_NEAR(j.jointAngle(), 0.2, 1e-3) << "load " << load;
+    EXPECT_NEAR(j.jointVelocity(), 0.0, 1e-3) << "load " << load;
+  }
 }
 
 }  // namespace

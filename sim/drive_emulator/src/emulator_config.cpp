@@ -34,6 +34,10 @@ DriveDefaults readDrive(const config::Reader& r, const DriveDefaults* fallback) 
   j.load_inertia_kgm2 = num("load_inertia_kgm2", j.load_inertia_kgm2, 0.0, 100.0);
   j.viscous_friction_nms = num("viscous_friction_nms", j.viscous_friction_nms, 0.0, 1e3);
   j.coulomb_friction_nm = num("coulomb_friction_nm", j.coulomb_friction_nm, 0.0, 1e3);
+  j.torsional_stiffness_nm_per_rad =
+      num("torsional_stiffness_nm_per_rad", j.torsional_stiffness_nm_per_rad, 0.0, 1e7);
+  j.torsional_damping_nms_per_rad =
+      num("torsional_damping_nms_per_rad", j.torsional_damping_nms_per_rad, 0.0, 1e5);
   j.torque_constant_nm_per_a =
       num("torque_constant_nm_per_a", j.torque_constant_nm_per_a, 1e-4, 100.0);
   j.rated_current_a = num("rated_current_a", j.rated_current_a, 1e-3, 1e3);

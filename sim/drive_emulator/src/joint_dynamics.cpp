@@ -26,6 +26,8 @@ JointDynamics::JointDynamics(const JointParams& params) noexcept : p_(params) {
 void JointDynamics::setJointAngle(double joint_angle) noexcept {
   angle_ = joint_angle * p_.gear_ratio;
   velocity_ = 0;
+  link_angle_ = joint_angle;
+  link_velocity_ = 0;
   current_ = 0;
   integral_ = 0;
 }
@@ -42,10 +44,13 @@ double JointDynamics::velocityCountsPerS() const noexcept {
   return velocity_ / rad_per_count_;
 }
 double JointDynamics::jointAngle() const noexcept {
-  return angle_ / p_.gear_ratio;
+  return compliant() ? link_angle_ : angle_ / p_.gear_ratio;
 }
 double JointDynamics::jointVelocity() const noexcept {
-  return velocity_ / p_.gear_ratio;
+  return compliant() ? link_velocity_ : velocity_ / p_.gear_ratio;
+}
+double JointDynamics::twist() const noexcept {
+  return compliant() ? angle_ / p_.gear_ratio - link_angle_ : 0.0;
 }
 
 void JointDynamics::advance(double dt, bool powered, double demand_counts,
@@ -83,26 +88,58 @@ void JointDynamics::substep(double h, bool powered, double demand_rad, double ff
   current_ += (current_cmd - current_) * std::min(1.0, h / p_.current_loop_time_constant_s);
   i2t_ = std::max(0.0, i2t_ + (current_ * current_ - p_.rated_current_a * p_.rated_current_a) * h);
 
-  if (!powered && p_.brake_when_disabled) {
+  const bool braked = !powered && p_.brake_when_disabled;
+  if (braked) current_ = 0;
+  const double motor_torque = p_.torque_constant_nm_per_a * current_;
+  if (compliant()) {
+    integrateCompliant(h, motor_torque, braked);
+  } else {
+    integrateRigid(h, motor_torque, braked);
+  }
+}
+
+namespace {
+
+// Coulomb friction opposes motion but never reverses it within a step
+// (stiction holds the shaft when the torque cannot break it free).
+double applyCoulomb(double w, double dw_friction) noexcept {
+  return std::abs(w) <= dw_friction ? 0.0 : w - std::copysign(dw_friction, w);
+}
+
+}  // namespace
+
+void JointDynamics::integrateRigid(double h, double motor_torque, bool braked) noexcept {
+  if (braked) {
     velocity_ = 0;
-    current_ = 0;
     return;
   }
   const double n = p_.gear_ratio;
-  const double motor_torque = p_.torque_constant_nm_per_a * current_;
   const double viscous = p_.viscous_friction_nms / (n * n) * velocity_;
-  const double coulomb = p_.coulomb_friction_nm / n;
-  double w = velocity_ + (motor_torque - viscous) / inertia_ * h;
-  // Coulomb friction opposes motion but never reverses it within a step
-  // (stiction holds the shaft when the torque cannot break it free).
-  const double dw_friction = coulomb / inertia_ * h;
-  if (std::abs(w) <= dw_friction) {
-    w = 0;
-  } else {
-    w -= std::copysign(dw_friction, w);
-  }
-  velocity_ = w;
+  const double w = velocity_ + (motor_torque - viscous) / inertia_ * h;
+  velocity_ = applyCoulomb(w, p_.coulomb_friction_nm / n / inertia_ * h);
   angle_ += velocity_ * h;
+}
+
+void JointDynamics::integrateCompliant(double h, double motor_torque, bool braked) noexcept {
+  const double n = p_.gear_ratio;
+  const double spring = p_.torsional_stiffness_nm_per_rad * (angle_ / n - link_angle_) +
+                        p_.torsional_damping_nms_per_rad * (velocity_ / n - link_velocity_);
+  if (braked) {
+    velocity_ = 0;
+  } else {
+    velocity_ += (motor_torque - spring / n) / p_.motor_inertia_kgm2 * h;
+    angle_ += velocity_ * h;
+  }
+  if (p_.load_inertia_kgm2 <= 0) {
+    // A massless link follows the gear output.
+    link_angle_ = angle_ / n;
+    link_velocity_ = velocity_ / n;
+    return;
+  }
+  const double wl = link_velocity_ +
+                    (spring - p_.viscous_friction_nms * link_velocity_) / p_.load_inertia_kgm2 * h;
+  link_velocity_ = applyCoulomb(wl, p_.coulomb_friction_nm / p_.load_inertia_kgm2 * h);
+  link_angle_ += link_velocity_ * h;
 }
 
 }  // namespace tt::drive_sim
