@@ -101,11 +101,14 @@ Result solveRedundant(const ClikSettings& settings, const Jacobian& jacobian, co
   bool damped = false;
   ws.saturated_joints = 0;
   for (int pass = 0; pass <= kJointCount; ++pass) {
-    const Jacobian j_free = jacobian * free.asDiagonal();
+    const Jacobian j_free = pass == 0 ? jacobian : Jacobian(jacobian * free.asDiagonal());
     Eigen::Matrix<double, 6, 6> a = j_free * j_free.transpose();
-    Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
-    const double det = ldlt.vectorD().prod();
-    const double w = std::sqrt(std::max(det, 0.0));
+    // Cholesky of J J^T: det = prod(diag L)^2 gives the manipulability for free.
+    Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(a);
+    double w = 0.0;
+    if (llt.info() == Eigen::Success) {
+      w = llt.matrixLLT().diagonal().prod();
+    }
     if (pass == 0) {
       ws.manipulability = w;
     }
@@ -115,22 +118,25 @@ Result solveRedundant(const ClikSettings& settings, const Jacobian& jacobian, co
       // Fewer than 6 free joints make the 6x6 system singular: some damping always.
       mu_sq = std::max(settings.max_damping * settings.max_damping * ratio * ratio, 1e-12);
       a.diagonal().array() += mu_sq;
-      ldlt.compute(a);
+      llt.compute(a);
       damped = true;
     }
     ws.damping = mu_sq;
-    // Task part (held joints fixed) and null-space part, kept apart so the
-    // optional null-space motion is scaled down before any joint is held.
-    const JointVector task = held + j_free.transpose() * ldlt.solve(sdot - jacobian * held);
     const JointVector z = free.cwiseProduct(null_velocity);
-    const JointVector null_part = z - j_free.transpose() * ldlt.solve(j_free * z);
-    const JointVector full = task + null_part;
+    // Task and null space together in one solve: qd = held + z + J_f^T A^-1 (sdot - J held - J_f
+    // z).
+    const Twist task_rhs = sdot - jacobian * held;
+    const JointVector full = held + z + j_free.transpose() * llt.solve(task_rhs - j_free * z);
     const int worst = worstViolation(full, free, lower, upper);
     if (worst < 0) {
       qd = full;
       break;
     }
+    // Out of bounds: split task and null-space parts, so the optional
+    // null-space motion is scaled down before any joint is held.
+    const JointVector task = held + j_free.transpose() * llt.solve(task_rhs);
     if (worstViolation(task, free, lower, upper) < 0) {
+      const JointVector null_part = full - task;
       qd = task + feasibleScale(task, null_part, lower, upper) * null_part;
       break;
     }

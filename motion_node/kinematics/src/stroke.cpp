@@ -34,14 +34,23 @@ struct RacketPath {
 
 // Tracks `path` with the CLIK at t_k = first + k * period (k = 0..count-1, in
 // the path's clock), appending (q_k, qd_k). qd_k is the CLIK command at t_k;
-// positions advance with Heun's rule (average of the command at t_k and at the
-// predicted state at t_k+1), second order, so the pose error stays far below
-// what the feedback would otherwise have to remove.
+// positions advance with the second-order Adams-Bashforth rule
+// q_k+1 = q_k + dt (3/2 qd_k - 1/2 qd_k-1): as accurate as a predictor-
+// corrector here for one CLIK evaluation per period, so the pose error stays
+// far below what the feedback would otherwise have to remove.
 Result trackPath(const ArmModel& model, const StrokeSettings& settings, StrokeWorkspace& ws,
                  const RacketPath& path, const RacketPath* continuation, double first, int count,
                  JointVector& q, JointVector& qd_prev, JointTrajectory& out, bool record) noexcept {
   const double dt = settings.clik.period;
   const JointLimits& lim = model.limits();
+  // The target after the end of this phase follows the next phase.
+  const auto path_or_next = [&](double t, ClikTarget& target) {
+    if (continuation != nullptr && t > path.position.duration()) {
+      continuation->sample(t - path.position.duration(), target);
+    } else {
+      path.sample(t, target);
+    }
+  };
   ClikTarget target;
   path.sample(first, target);
   for (int k = 0; k < count; ++k) {
@@ -60,17 +69,21 @@ Result trackPath(const ArmModel& model, const StrokeSettings& settings, StrokeWo
     if (!out.push(q, qd)) {
       return Result::CapacityExceeded;
     }
-    const JointVector q_predicted = (q + qd * dt).cwiseMax(lim.lower).cwiseMin(lim.upper);
-    // The prediction past the end of this phase follows the next phase.
-    const double t_next = t + dt;
-    if (continuation != nullptr && t_next > path.position.duration()) {
-      continuation->sample(t_next - path.position.duration(), target);
-    } else {
-      path.sample(t_next, target);
+    // Second-order Adams-Bashforth: one CLIK evaluation per period. A joint
+    // speeding up toward a limit inside its braking zone moves by qd * dt
+    // instead, the displacement the CLIK's braking bound assumes (with the
+    // extra AB2 term braking could become infeasible).
+    JointVector advance = dt * (1.5 * qd - 0.5 * qd_prev);
+    for (int i = 0; i < kJointCount; ++i) {
+      const double v = qd(i);
+      const double room = v > 0.0 ? lim.upper(i) - q(i) : q(i) - lim.lower(i);
+      const double braking = v * v / (2.0 * lim.max_acceleration(i)) + 2.0 * std::abs(v) * dt;
+      if (std::abs(advance(i)) > std::abs(v) * dt && room < braking) {
+        advance(i) = v * dt;
+      }
     }
-    JointVector qd_predicted;
-    clikStep(model, settings.clik, ws.clik, target, q_predicted, qd, qd_predicted);
-    q = (q + 0.5 * dt * (qd + qd_predicted)).cwiseMax(lim.lower).cwiseMin(lim.upper);
+    q = (q + advance).cwiseMax(lim.lower).cwiseMin(lim.upper);
+    path_or_next(t + dt, target);
     qd_prev = qd;
   }
   return Result::Ok;

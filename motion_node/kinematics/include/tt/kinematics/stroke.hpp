@@ -13,7 +13,7 @@
 //  3. return: joint-space quintic to the ready posture at rest, its duration
 //     chosen so velocity and acceleration limits hold.
 // The CLIK feed-forward is the racket twist of the trajectory; the joint
-// positions advance with Heun's second-order rule, so the integration does not lag.
+// positions advance with a second-order (Adams-Bashforth) rule, so the integration does not lag.
 #pragma once
 
 #include "tt/kinematics/arm_model.hpp"
