@@ -3,4 +3,5 @@
 # and serves it as a capture::FrameSource with ground truth.
 tt_library(tt_synthetic_stereo
   SOURCES src/ball_path.cpp src/render_settings.cpp src/stereo_renderer.cpp src/synthetic_source.cpp
-  DEPS tt_capture tt_camera tt_core opencv_core fmt::fmt)
+          src/evaluator.cpp src/serve_paths.cpp
+  DEPS tt_capture tt_camera tt_ball tt_core opencv_core fmt::fmt)

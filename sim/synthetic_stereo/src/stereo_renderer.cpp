@@ -459,7 +459,9 @@ void StereoRenderer::render(camera::Side side, const ScheduledPath* ball, double
       Eigen::Vector2d px;
       if (view.camera->project(mid, px)) {
         truth.centre = px;
-        truth.in_view = view.camera->isInside(px);
+        const double depth = (view.camera->worldToCamera() * mid).z();
+        truth.in_view =
+            view.camera->isInside(px, view.camera->intrinsics().fx * settings_.ball_radius / depth);
       }
     }
     spheres_[0] =

@@ -20,7 +20,7 @@ namespace tt::synthetic_stereo {
 
 /// What one camera saw of the ball in one frame.
 struct CameraTruth {
-  bool in_view = false;              ///< the projected centre lies inside the image
+  bool in_view = false;              ///< the whole ball image lies inside the frame
   Eigen::Vector2d centre{0.0, 0.0};  ///< projection of the mid-exposure centre (distorted px)
   double visible_fraction = 0.0;     ///< share of the ball's rays not hidden by table or net
 };

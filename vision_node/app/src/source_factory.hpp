@@ -1,0 +1,33 @@
+// Builds the frame source an AppOptions asks for. The synthetic source exists
+// only where sim/ is built (TT_HAVE_SYNTHETIC_STEREO).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "tt/camera/stereo_rig.hpp"
+#include "tt/capture/frame_source.hpp"
+#include "tt/vision_app/app.hpp"
+
+namespace tt::vision_app {
+
+struct ObservedFrame {
+  std::uint64_t frame_id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+struct SourceBundle {
+  std::unique_ptr<capture::FrameSource> source;
+  /// Scores observations against truth, when the source has any.
+  std::function<std::optional<Accuracy>(const std::vector<ObservedFrame>&)> evaluate;
+  /// Render time of the last pair's two images (synthetic only), ns.
+  std::function<Nanos()> render_time_total;
+  /// Called once at the end (e.g. to save the truth next to a recording).
+  std::function<void()> finish;
+};
+
+SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig);
+
+}  // namespace tt::vision_app
