@@ -9,6 +9,7 @@
 #include "tt/core/log.hpp"
 #include "tt/motion_app/motion_node.hpp"
 #include "tt/motion_app/options.hpp"
+#include "tt/motion_app/servo_component.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -28,6 +29,10 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     tt::MonotonicClock clock;
     tt::motion_app::MotionNode node(settings, clock, std::cout);
+    if (cli.servo)
+      node.addComponent(
+          tt::motion_app::makeServoComponent({cli.config_dir, cli.can_bus, cli.can_interface,
+                                              cli.servo_test_trajectory, cli.candump_log}));
     node.run(g_stop);
   } catch (const tt::config::ConfigError& e) {
     std::cerr << "motion_node: configuration error: " << e.what() << "\n";

@@ -73,10 +73,12 @@ void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noe
     const Nanos woke = monotonicNow();
     stats_.wake_latency.add(woke - next);
     if (woke - next > config_.period) {
-      // Far behind (e.g. the process was stopped): restart the grid instead
-      // of firing a burst of catch-up cycles.
-      ++stats_.counters.overruns;
-      next = woke;
+      // Far behind (e.g. the process was descheduled): skip the lost periods
+      // instead of firing a burst of catch-up cycles, staying on the grid so
+      // plan times remain whole periods.
+      const Nanos lost = (woke - next) / config_.period;
+      stats_.counters.overruns += static_cast<std::uint64_t>(lost);
+      next += lost * config_.period;
     }
     cycle(next);
     next += config_.period;

@@ -17,6 +17,12 @@ struct CommandLine {
   double stats_interval_s = 1.0;
   int print_every = 25;
   std::string log_level = "info";
+  // Servo loop over CAN (config/can.yaml; docs/can.md).
+  bool servo = false;         ///< run the servo component
+  std::string can_bus;        ///< sim | socketcan; empty: from can.yaml
+  std::string can_interface;  ///< empty: from can.yaml
+  bool servo_test_trajectory = false;
+  std::string candump_log;  ///< sim bus only
 };
 
 /// Parses argv; returns the exit code to use if it should not run (help, or

@@ -1,0 +1,26 @@
+// The servo loop over CAN (motion_node/servo) as a motion_node component: at
+// start() it opens the bus from config/can.yaml (or the flags), starts the
+// drives up (refusing with the drive named) and runs the 3 ms loop in its own
+// thread; stop() decelerates to hold, then ends the loop. With bus "sim" the
+// drives are emulated in-process (config/drive_emulator.yaml).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "tt/motion_app/component.hpp"
+
+namespace tt::motion_app {
+
+struct ServoOptions {
+  std::string config_dir = "config";
+  std::string bus;               ///< "sim" | "socketcan"; empty: from can.yaml
+  std::string interface;         ///< empty: from can.yaml
+  bool test_trajectory = false;  ///< stream can.yaml's test trajectory; else hold
+  std::string candump_log;       ///< sim bus: log every frame here (empty: can.yaml's)
+};
+
+/// Throws tt::config::ConfigError for bad configuration (at construction).
+std::unique_ptr<Component> makeServoComponent(const ServoOptions& options);
+
+}  // namespace tt::motion_app
