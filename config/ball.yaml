@@ -73,6 +73,11 @@ estimator:
   # This many rejected observations in a row restart the track.
   max_consecutive_rejections: 3
   init_velocity_sigma: 3.0
+  # Spin prior at track start (mean 0): rally balls carry up to ~150 rad/s.
+  # The spin is observable through the Magnus curvature (magnus_km > 0).
+  init_spin_sigma: 100.0
+  # Spin random walk (rad/s per sqrt(s)): spin decays slowly in flight.
+  spin_noise: 5.0
   max_gap_s: 0.1
   stroke_plane_x: 1.25
   prediction_horizon_s: 2.0

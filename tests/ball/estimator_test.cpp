@@ -142,7 +142,7 @@ TEST(BallEstimator, SegmentsTheBounceAndFollowsTheBallAfterIt) {
 
 TEST(BallEstimator, StatusesForNetOutAndAway) {
   const tb::BallConfig c = defaults();
-  const te::Mat6 cov = te::Mat6::Identity() * 1e-6;
+  const te::Mat9 cov = te::Mat9::Identity() * 1e-6;
   te::PredictionRequest req;
   auto predict = [&](Vec3 p, Vec3 v) {
     tb::BallState s;

@@ -13,7 +13,7 @@ void applyImpact(const ImpactParams& p, double ball_radius, const Vec3& n,
     return;  // separating already: no impact
   }
   // Normal impulse per unit mass.
-  const double jn = -(1.0 + p.restitution) * vn;
+  const double jn = std::max(0.0, -(1.0 + p.restitution) * vn + p.normal_offset);
   // Slip of the contact point (at -r n from the centre), tangential part.
   const Vec3 contact_offset = -ball_radius * n;
   Vec3 slip = rel + spin.cross(contact_offset);

@@ -27,6 +27,7 @@ ImpactParams readImpact(const Reader& r) {
   ImpactParams p;
   p.restitution = r.get<double>("restitution", 0.0, 1.0);
   p.friction = r.get<double>("friction", 0.0, 2.0);
+  p.normal_offset = r.getOr<double>("normal_offset", 0.0, -2.0, 2.0);
   return p;
 }
 
@@ -86,6 +87,8 @@ BallConfig readBallConfig(const Reader& root) {
   e.gate_chi2 = est.get<double>("gate_chi2", 1.0, 1000.0);
   e.max_consecutive_rejections = est.get<int>("max_consecutive_rejections", 1, 100);
   e.init_velocity_sigma = est.get<double>("init_velocity_sigma", 0.01, 100.0);
+  e.init_spin_sigma = est.get<double>("init_spin_sigma", 0.0, 2000.0);
+  e.spin_noise = est.get<double>("spin_noise", 0.0, 1000.0);
   e.max_gap_s = est.get<double>("max_gap_s", 0.001, 10.0);
   e.stroke_plane_x = est.get<double>("stroke_plane_x", 0.0, m.table.halfLength() + 1.0);
   e.prediction_horizon_s = est.get<double>("prediction_horizon_s", 0.1, 10.0);

@@ -49,12 +49,14 @@ void BallEstimator::startFrom(const Observation& first, const Observation& secon
   estimate_.state.velocity = v;
   const double s2 = settings_.measurement_sigma_m * settings_.measurement_sigma_m;
   const double vs = settings_.init_velocity_sigma;
-  Mat6& p = estimate_.covariance;
+  Mat9& p = estimate_.covariance;
   p.setZero();
-  p.topLeftCorner<3, 3>() = s2 * Eigen::Matrix3d::Identity();
-  p.topRightCorner<3, 3>() = s2 / dt * Eigen::Matrix3d::Identity();
-  p.bottomLeftCorner<3, 3>() = s2 / dt * Eigen::Matrix3d::Identity();
-  p.bottomRightCorner<3, 3>() = (2.0 * s2 / (dt * dt) + vs * vs) * Eigen::Matrix3d::Identity();
+  p.block<3, 3>(0, 0) = s2 * Eigen::Matrix3d::Identity();
+  p.block<3, 3>(0, 3) = s2 / dt * Eigen::Matrix3d::Identity();
+  p.block<3, 3>(3, 0) = s2 / dt * Eigen::Matrix3d::Identity();
+  p.block<3, 3>(3, 3) = (2.0 * s2 / (dt * dt) + vs * vs) * Eigen::Matrix3d::Identity();
+  const double ws = settings_.init_spin_sigma;
+  p.block<3, 3>(6, 6) = ws * ws * Eigen::Matrix3d::Identity();
   estimate_.valid = true;
   estimate_.accepted = 2;
   have_first_ = false;
@@ -63,7 +65,7 @@ void BallEstimator::startFrom(const Observation& first, const Observation& secon
 
 void BallEstimator::propagate(double t) noexcept {
   ball::BallState& s = estimate_.state;
-  Mat6& p = estimate_.covariance;
+  Mat9& p = estimate_.covariance;
   ball::FlyOptions opt;
   opt.t_end = t;
   opt.check_net = false;  // the filter follows the ball; the net is the predictor's concern
@@ -78,13 +80,13 @@ void BallEstimator::propagate(double t) noexcept {
       to_contact.apply_bounce = false;
       to_contact.check_net = false;
       (void)ball::flyToNextEvent(model_, before, to_contact);
-      const Mat6 f =
+      const Mat9 f =
           flightTransition(model_.flight, 0.5 * (start.velocity + before.velocity), start.spin, dt);
-      p = f * p * f.transpose() + processNoise(settings_.accel_noise, dt);
-      const Mat6 salt = bounceSaltation(model_, before, s);
+      p = f * p * f.transpose() + processNoise(settings_.accel_noise, settings_.spin_noise, dt);
+      const Mat9 salt = bounceSaltation(model_, before, s);
       p = salt * p * salt.transpose();
       const double bv = settings_.bounce_velocity_sigma;
-      p.bottomRightCorner<3, 3>() += bv * bv * Eigen::Matrix3d::Identity();
+      p.block<3, 3>(3, 3) += bv * bv * Eigen::Matrix3d::Identity();
       ++estimate_.bounces;
       if (s.position.x() > 0.0) {
         ++estimate_.robot_bounces;
@@ -92,9 +94,9 @@ void BallEstimator::propagate(double t) noexcept {
       continue;
     }
     if (dt > 0.0) {
-      const Mat6 f =
+      const Mat9 f =
           flightTransition(model_.flight, 0.5 * (start.velocity + s.velocity), s.spin, dt);
-      p = f * p * f.transpose() + processNoise(settings_.accel_noise, dt);
+      p = f * p * f.transpose() + processNoise(settings_.accel_noise, settings_.spin_noise, dt);
     }
     if (ev != ball::FlightEvent::kTableBounce) {
       // kTimeLimit (reached t), or floor: keep the state where it is.
@@ -164,12 +166,12 @@ UpdateResult BallEstimator::update(const Observation& obs) noexcept {
 
   // Predict to the observation, then gate and update (H = [I 0]).
   const ball::BallState saved_state = estimate_.state;
-  const Mat6 saved_cov = estimate_.covariance;
+  const Mat9 saved_cov = estimate_.covariance;
   const int saved_bounces = estimate_.bounces;
   const int saved_robot_bounces = estimate_.robot_bounces;
   propagate(t);
   const double r2 = settings_.measurement_sigma_m * settings_.measurement_sigma_m;
-  const Mat6& p = estimate_.covariance;
+  const Mat9& p = estimate_.covariance;
   const Eigen::Matrix3d s = p.topLeftCorner<3, 3>() + r2 * Eigen::Matrix3d::Identity();
   const ball::Vec3 innovation = obs.position - estimate_.state.position;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);
@@ -195,16 +197,17 @@ UpdateResult BallEstimator::update(const Observation& obs) noexcept {
     return UpdateResult::kRejected;
   }
   consecutive_rejections_ = 0;
-  // K = P H^T S^-1 (6x3)
-  const Eigen::Matrix<double, 6, 3> ph = p.leftCols<3>();
-  const Eigen::Matrix<double, 3, 6> kt = ldlt.solve(ph.transpose());
-  Vec6 dx = kt.transpose() * innovation;
+  // K = P H^T S^-1 (9x3)
+  const Eigen::Matrix<double, kStateSize, 3> ph = p.leftCols<3>();
+  const Eigen::Matrix<double, 3, kStateSize> kt = ldlt.solve(ph.transpose());
+  const Vec9 dx = kt.transpose() * innovation;
   estimate_.state.position += dx.head<3>();
-  estimate_.state.velocity += dx.tail<3>();
+  estimate_.state.velocity += dx.segment<3>(3);
+  estimate_.state.spin += dx.tail<3>();
   // Joseph form keeps P symmetric positive definite.
-  Mat6 ikh = Mat6::Identity();
+  Mat9 ikh = Mat9::Identity();
   ikh.leftCols<3>() -= kt.transpose();
-  Eigen::Matrix<double, 6, 3> k = kt.transpose();
+  const Eigen::Matrix<double, kStateSize, 3> k = kt.transpose();
   estimate_.covariance = ikh * p * ikh.transpose() + r2 * k * k.transpose();
   ++estimate_.accepted;
   repredict();

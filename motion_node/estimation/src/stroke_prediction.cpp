@@ -29,7 +29,7 @@ namespace {
 // Flies `s` to the next event while accumulating the transition matrix of the
 // flow in chunks (re-linearising every few steps keeps this cheap).
 ball::FlightEvent flyWithJacobian(const ball::BallModel& model, ball::BallState& s,
-                                  const ball::FlyOptions& opt, Mat6& phi) noexcept {
+                                  const ball::FlyOptions& opt, Mat9& phi) noexcept {
   constexpr int kStepsPerChunk = 8;
   const double chunk = kStepsPerChunk * model.step_s;
   for (;;) {
@@ -65,7 +65,7 @@ ball::FlightEvent flyWithJacobian(const ball::BallModel& model, ball::BallState&
 }  // namespace
 
 StrokePrediction predictStroke(const ball::BallModel& model, const ball::BallState& state,
-                               const Mat6& cov, const PredictionRequest& request) noexcept {
+                               const Mat9& cov, const PredictionRequest& request) noexcept {
   StrokePrediction out;
   if (state.position.x() > request.plane_x) {
     out.status = PredictionStatus::kPassed;
@@ -80,7 +80,7 @@ StrokePrediction predictStroke(const ball::BallModel& model, const ball::BallSta
   opt.t_end = state.t + request.horizon_s;
   opt.plane_x = request.plane_x;
   opt.check_net = state.position.x() < 0.0;
-  Mat6 phi = Mat6::Identity();
+  Mat9 phi = Mat9::Identity();
   int robot_bounces = request.robot_bounces_seen;
   for (;;) {
     const ball::FlightEvent ev = flyWithJacobian(model, s, opt, phi);
@@ -116,13 +116,13 @@ StrokePrediction predictStroke(const ball::BallModel& model, const ball::BallSta
   }
   // Crossing of the plane: dt = -dx / vx, so (y, z, t) = G phi dx0.
   const ball::Vec3& v = s.velocity;
-  Eigen::Matrix<double, 3, 6> g = Eigen::Matrix<double, 3, 6>::Zero();
+  Eigen::Matrix<double, 3, kStateSize> g = Eigen::Matrix<double, 3, kStateSize>::Zero();
   g(0, 1) = 1.0;
   g(0, 0) = -v.y() / v.x();
   g(1, 2) = 1.0;
   g(1, 0) = -v.z() / v.x();
   g(2, 0) = -1.0 / v.x();
-  const Eigen::Matrix<double, 3, 6> j = g * phi;
+  const Eigen::Matrix<double, 3, kStateSize> j = g * phi;
   const Eigen::Matrix3d c = j * cov * j.transpose();
   out.sigma_y = std::sqrt(std::max(0.0, c(0, 0)));
   out.sigma_z = std::sqrt(std::max(0.0, c(1, 1)));

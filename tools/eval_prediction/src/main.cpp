@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   std::string bounce = "linear";
   std::string split = "held-out";
   std::string png;
-  bool spin = false;
+  bool spin = true;
   double sigma = 0.0;
   double accel_noise = -1.0;
   app.add_option("--data", data_dir, "MPI data folder")->check(CLI::ExistingDirectory);
@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--bounce", bounce, "bounce model to fit")
       ->check(CLI::IsMember({"linear", "spin"}));
-  app.add_flag("--spin", spin, "fit spin per flight (Magnus) in the model fit");
+  app.add_flag("--spin,!--no-spin", spin,
+               "fit a spin per flight with the Magnus term (default) and let the estimator "
+               "estimate spin");
   app.add_option("--split", split, "flights to evaluate")
       ->check(CLI::IsMember({"held-out", "all"}));
   app.add_option("--sigma", sigma, "override the estimator's measurement sigma (m)");
@@ -140,10 +142,10 @@ int main(int argc, char** argv) {
     const auto& b = fit.model.bounce.linear.b;
     std::printf(
         "fitted: kd %.4f km %.5f K (%.3f %.3f %.3f) b (%.3f %.3f %.3f) e %.3f mu %.3f "
-        "lab table z %.4f\n",
+        "offset %.3f lab table z %.4f\n",
         fit.model.flight.drag_kd, fit.model.flight.magnus_km, k.x(), k.y(), k.z(), b.x(), b.y(),
         b.z(), fit.model.bounce.spin.restitution, fit.model.bounce.spin.friction,
-        fit.frame.table_z);
+        fit.model.bounce.spin.normal_offset, fit.frame.table_z);
     std::printf("evaluating %zu flights (%s; %zu skipped without post-bounce samples)\n",
                 cases.size(), split.c_str(), skipped);
     tt::ball::BallModel model = fit.model;

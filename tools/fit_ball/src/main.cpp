@@ -73,10 +73,10 @@ int main(int argc, char** argv) {
           const auto& b = r.model.bounce.linear.b;
           std::printf(
               "iteration %2d  rms %.2f mm  kd %.4f  km %.5f  K (%.4f %.4f %.4f)  "
-              "b (%.4f %.4f %.4f)  e %.4f  mu %.4f  table_z %.4f\n",
+              "b (%.4f %.4f %.4f)  e %.4f  mu %.4f  offset %.4f  table_z %.4f\n",
               it, rms * 1e3, r.model.flight.drag_kd, r.model.flight.magnus_km, k.x(), k.y(), k.z(),
               b.x(), b.y(), b.z(), r.model.bounce.spin.restitution, r.model.bounce.spin.friction,
-              r.frame.table_z);
+              r.model.bounce.spin.normal_offset, r.frame.table_z);
           std::fflush(stdout);
         });
     std::printf("\n%-26s %5s %9s %9s %9s %s\n", "flight", "n", "rms mm", "pre mm", "post mm",
@@ -100,11 +100,12 @@ int main(int argc, char** argv) {
                   "# tt_fit_ball on %zu flights, rms %.2f mm\nflight:\n  drag_kd: %.5f\n"
                   "  magnus_km: %.6f\nbounce:\n  model: %s\n  linear:\n"
                   "    k: [%.5f, %.5f, %.5f]\n    b: [%.5f, %.5f, %.5f]\n"
-                  "  spin:\n    restitution: %.4f\n    friction: %.4f\nlab_table_z: %.5f\n",
+                  "  spin:\n    restitution: %.4f\n    friction: %.4f\n    normal_offset: %.4f\n"
+                  "lab_table_z: %.5f\n",
                   chosen.size(), rep.rms * 1e3, rep.model.flight.drag_kd,
                   rep.model.flight.magnus_km, bounce.c_str(), k.x(), k.y(), k.z(), b.x(), b.y(),
                   b.z(), rep.model.bounce.spin.restitution, rep.model.bounce.spin.friction,
-                  rep.frame.table_z);
+                  rep.model.bounce.spin.normal_offset, rep.frame.table_z);
     std::printf("\n%s", text);
     if (!out_yaml.empty()) {
       std::ofstream(out_yaml) << text;

@@ -60,7 +60,7 @@ Predictor naivePredictor(const LabFrame& frame, std::size_t window) {
     estimation::PredictionRequest req;
     req.plane_x = c.plane_x - frame.x_offset;
     req.robot_bounces_seen = bounced && low < first ? 1 : 0;
-    const auto pred = estimation::predictStroke(model, s, estimation::Mat6::Identity() * 1e-6, req);
+    const auto pred = estimation::predictStroke(model, s, estimation::Mat9::Identity() * 1e-6, req);
     if (pred.status != estimation::PredictionStatus::kOk) {
       return false;
     }

@@ -17,6 +17,9 @@ struct LinearBounce {
 struct ImpactParams {
   double restitution = 0.88;  ///< normal coefficient of restitution
   double friction = 0.25;     ///< Coulomb coefficient between ball and surface
+  /// Added to the normal rebound speed (m/s): v_n+ = e |v_n-| + offset, the
+  /// linear model's b_z, since real restitution falls with impact speed.
+  double normal_offset = 0.0;
 };
 
 /// Applies an impact of the ball on a surface with unit normal n (pointing

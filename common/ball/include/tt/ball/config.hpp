@@ -23,6 +23,8 @@ struct EstimatorSettings {
   double gate_chi2 = 16.27;             ///< innovation gate (3 dof, 99.9 %)
   int max_consecutive_rejections = 3;   ///< then restart the track
   double init_velocity_sigma = 3.0;     ///< m/s, at track start
+  double init_spin_sigma = 100.0;       ///< rad/s, spin prior at track start (mean 0)
+  double spin_noise = 5.0;              ///< spin random walk, rad/s / sqrt(s)
   double max_gap_s = 0.1;               ///< restart when observations stop longer
   double stroke_plane_x = 1.25;
   double prediction_horizon_s = 2.0;

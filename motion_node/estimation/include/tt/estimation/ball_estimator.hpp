@@ -1,6 +1,6 @@
-// Ball state estimator: an extended Kalman filter on position and velocity
-// whose prediction step is the physical model itself (drag, Magnus with the
-// configured spin, table bounce with its saltation matrix), so bounces are
+// Ball state estimator: an extended Kalman filter on position, velocity and
+// spin whose prediction step is the physical model itself (drag, Magnus,
+// table bounce with its saltation matrix), so bounces are
 // segmented by the model and confirmed by the following observations.
 // Outliers are rejected by a Mahalanobis gate; a run of rejections (the ball
 // did something the model did not predict, or a new ball) restarts the track
@@ -36,7 +36,7 @@ enum class UpdateResult {
 struct BallEstimate {
   bool valid = false;
   ball::BallState state{};  ///< t in seconds since `epoch`
-  Mat6 covariance = Mat6::Identity();
+  Mat9 covariance = Mat9::Identity();
   Nanos epoch = 0;        ///< stamp of the track's first observation
   int bounces = 0;        ///< table bounces the track went through
   int robot_bounces = 0;  ///< of which on the robot's half (x > 0)

@@ -39,10 +39,10 @@ struct PredictionRequest {
   int robot_bounces_seen = 0;
 };
 
-/// Predicts from `state` with covariance `cov` (6x6, position then velocity).
+/// Predicts from `state` with covariance `cov` (9x9: position, velocity, spin).
 /// Allocation-free; about one RK4 step per model.step_s of flight.
 [[nodiscard]] StrokePrediction predictStroke(const ball::BallModel& model,
-                                             const ball::BallState& state, const Mat6& cov,
+                                             const ball::BallState& state, const Mat9& cov,
                                              const PredictionRequest& request) noexcept;
 
 }  // namespace tt::estimation

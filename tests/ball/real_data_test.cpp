@@ -1,0 +1,90 @@
+// Prediction accuracy on the real MPI-IS flights (skipped without the data):
+// fit on the even-indexed flights, evaluate the held-out odd ones, assert
+// the issue's goals at twice their value so regressions fail.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tt/ball/config.hpp"
+#include "tt/ball_fit/dataset.hpp"
+#include "tt/ball_fit/evaluation.hpp"
+#include "tt/ball_fit/fit.hpp"
+
+namespace tf = tt::ball_fit;
+
+namespace {
+
+const std::string kDataDir = std::string(TT_SHARED_DATA_DIR) + "/mpi_ball_trajectories";
+
+bool haveData() {
+  return std::filesystem::exists(kDataDir + "/no_spin_robot_simple.csv");
+}
+
+}  // namespace
+
+TEST(RealData, ModelFitResidualsAreSmall) {
+  if (!haveData()) {
+    GTEST_SKIP() << "real ball data not found at " << kDataDir;
+  }
+  const auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  const auto flights = tf::loadMpiDataset(kDataDir);
+  ASSERT_EQ(flights.size(), 88U);
+  std::vector<const tf::Flight*> fit_set;
+  for (const auto& f : flights) {
+    if (!tf::isHeldOut(f)) {
+      fit_set.push_back(&f);
+    }
+  }
+  tf::FitOptions opt;
+  opt.fit_spin = true;
+  const auto rep = tf::fitFlights(fit_set, cfg.model, tf::LabFrame{}, opt);
+  // Tracker noise is 1-3 mm; the model explains the flights to about 1 cm.
+  EXPECT_LT(rep.rms, 0.012);
+  EXPECT_GT(rep.model.flight.drag_kd, 0.08);
+  EXPECT_LT(rep.model.flight.drag_kd, 0.16);
+  EXPECT_NEAR(rep.frame.table_z, 0.74, 0.02);
+  // Restitution-like factor of the linear bounce.
+  EXPECT_LT(rep.model.bounce.linear.k.z(), -0.6);
+  EXPECT_GT(rep.model.bounce.linear.k.z(), -1.0);
+}
+
+TEST(RealData, HeldOutPredictionMeetsTwiceTheGoals) {
+  if (!haveData()) {
+    GTEST_SKIP() << "real ball data not found at " << kDataDir;
+  }
+  const auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  const auto flights = tf::loadMpiDataset(kDataDir);
+  std::vector<const tf::Flight*> fit_set;
+  std::vector<tf::EvalCase> cases;
+  for (const auto& f : flights) {
+    if (!tf::isHeldOut(f)) {
+      fit_set.push_back(&f);
+    } else if (tf::EvalCase c; tf::makeEvalCase(f, c)) {
+      cases.push_back(c);
+    }
+  }
+  ASSERT_GE(cases.size(), 30U);
+  tf::FitOptions opt;
+  opt.fit_spin = true;
+  const auto fit = tf::fitFlights(fit_set, cfg.model, tf::LabFrame{}, opt);
+  const auto rows =
+      tf::evaluate(cases, {0.2, 0.1}, tf::estimatorPredictor(fit.model, cfg.estimator, fit.frame));
+  const auto naive = tf::evaluate(cases, {0.2, 0.1}, tf::naivePredictor(fit.frame));
+  const auto* r200 = tf::findRow(rows, 0.2, "all");
+  const auto* r100 = tf::findRow(rows, 0.1, "all");
+  const auto* n200 = tf::findRow(naive, 0.2, "all");
+  ASSERT_NE(r200, nullptr);
+  ASSERT_NE(r100, nullptr);
+  ASSERT_NE(n200, nullptr);
+  EXPECT_GE(r200->stats.count, 30U);
+  EXPECT_LE(r200->stats.failures, 1U);
+  // Goals (issue 4): 200 ms median <= 10 mm, p90 <= 25 mm; 100 ms median
+  // <= 5 mm; median time error <= 2 ms. Asserted at twice their value.
+  EXPECT_LE(r200->stats.median_pos, 0.020);
+  EXPECT_LE(r200->stats.p90_pos, 0.050);
+  EXPECT_LE(r100->stats.median_pos, 0.010);
+  EXPECT_LE(r200->stats.median_time, 0.004);
+  EXPECT_LE(r100->stats.median_time, 0.004);
+  // And better than the naive reference in the same run.
+  EXPECT_LT(r200->stats.median_pos, n200->stats.median_pos);
+}
