@@ -4,3 +4,7 @@ if(TARGET tt_world_core)
     SOURCES contact_test.cpp return_test.cpp summary_test.cpp serve_test.cpp truth_file_test.cpp
     DEPS tt_world_core tt_core LABELS unit)
 endif()
+# Scoring from joint logs needs the arm model (motion_node/kinematics).
+if(TARGET tt_world)
+  tt_test(tt_world_scoring_tests SOURCES scoring_test.cpp DEPS tt_world tt_kinematics tt_core LABELS unit)
+endif()

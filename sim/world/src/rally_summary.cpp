@@ -54,6 +54,10 @@ RallySummary summarize(const std::vector<ServeOutcome>& outcomes) {
 }
 
 std::string formatSummary(const RallySummary& s) {
+  // Millimetres, or "n/a" when there was nothing to measure (no hit, no return).
+  auto mm = [](double m) {
+    return std::isnan(m) ? std::string("   n/a") : fmt::format("{:6.1f}", 1e3 * m);
+  };
   auto pct = [](int n, int of) { return of > 0 ? 100.0 * n / of : 0.0; };
   std::string out;
   out += fmt::format("serves                          {:5d}\n", s.serves);
@@ -66,12 +70,11 @@ std::string formatSummary(const RallySummary& s) {
       "returned onto opponent's half   {:5d}  ({} of the reachable: {:5.1f} %, goal >= 95 %)\n",
       s.returned, s.returned_reachable, pct(s.returned_reachable, s.reachable));
   out += fmt::format(
-      "landing error to target         median {:6.1f} mm  p90 {:6.1f} mm  (goal median <= 150 "
-      "mm)\n",
-      1e3 * s.landing_error_median, 1e3 * s.landing_error_p90);
+      "landing error to target         median {} mm  p90 {} mm  (goal median <= 150 mm)\n",
+      mm(s.landing_error_median), mm(s.landing_error_p90));
   out += fmt::format(
-      "racket intercept error          median {:6.1f} mm  p90 {:6.1f} mm  (goal median <= 5 mm)\n",
-      1e3 * s.intercept_error_median, 1e3 * s.intercept_error_p90);
+      "racket intercept error          median {} mm  p90 {} mm  (goal median <= 5 mm)\n",
+      mm(s.intercept_error_median), mm(s.intercept_error_p90));
   return out;
 }
 
