@@ -2,7 +2,9 @@
 # Run on the VISION host before starting vision_node against a motion_node on
 # another host (docs/two_hosts.md). Checks, and says what is wrong and how to
 # fix it:
-#   1. the link config is readable and names a port and an allowlist;
+#   1. the link config (config/link.yaml layout: link.consumer for motion_node,
+#      link.producer for vision_node) is readable, names a port and an
+#      allowlist, and its producer.host/port point at the motion host;
 #   2. the motion node listens on an address other hosts can reach;
 #   3. this host's address (as the motion host will see it) is in the allowlist;
 #   4. the motion host's link port accepts a TCP connection (routing, firewall,
@@ -15,6 +17,7 @@
 # motion host (ip route get). --port defaults to the config's port.
 # Exit status: 0 all checks passed, 1 a check failed, 2 bad usage.
 set -euo pipefail
+caller_dir=$PWD
 cd "$(dirname "$0")/.."
 
 motion_host=""
@@ -26,7 +29,8 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --motion-host) motion_host=${2:?--motion-host needs an address}; shift 2 ;;
     --port) port=${2:?--port needs a number}; shift 2 ;;
-    --link-config) link_config=${2:?--link-config needs a file}; shift 2 ;;
+    --link-config) link_config=${2:?--link-config needs a file}; shift 2
+                   case "$link_config" in /*) ;; *) link_config=$caller_dir/$link_config ;; esac ;;
     --vision-host) vision_host=${2:?--vision-host needs an address}; shift 2 ;;
     --timeout) connect_timeout=${2:?--timeout needs seconds}; shift 2 ;;
     -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
@@ -59,42 +63,62 @@ except OSError as e:
     sys.exit(f"cannot read {path}: {e.strerror}")
 except yaml.YAMLError as e:
     sys.exit(f"{path} is not valid YAML: {e}")
-node = doc.get("link", doc) if isinstance(doc, dict) else {}
-def find(names):
-    # First matching key at this level, then one level down (e.g. link.server).
-    for n in names:
-        if n in node: return node[n]
-    for v in node.values():
-        if isinstance(v, dict):
-            for n in names:
-                if n in v: return v[n]
-    return None
-port = find(["port", "listen_port"])
-listen = find(["listen_address", "bind_address", "listen", "bind"])
-allow = find(["allowlist", "allowed_peers", "allowed_hosts", "allow"])
+link = doc.get("link", doc) if isinstance(doc, dict) else {}
+# config/link.yaml: link.consumer (motion_node: listen_address, port,
+# allowlist) and link.producer (vision_node: host, port).
+consumer = link.get("consumer", link) if isinstance(link, dict) else {}
+producer = link.get("producer", {}) if isinstance(link, dict) else {}
+if not isinstance(consumer, dict): consumer = {}
+if not isinstance(producer, dict): producer = {}
+allow = consumer.get("allowlist")
 if isinstance(allow, str): allow = [allow]
-print(f"port={port if port is not None else ''}")
-print(f"listen={listen if listen is not None else ''}")
+def s(v): return "" if v is None else str(v)
+print("port=" + s(consumer.get("port")))
+print("listen=" + s(consumer.get("listen_address")))
 print("allow=" + (" ".join(str(a) for a in allow) if isinstance(allow, list) else ("<none>" if allow is None else "<bad>")))
+print("producer_host=" + s(producer.get("host")))
+print("producer_port=" + s(producer.get("port")))
 PY
 ) || { fail "link config: $config_values"; echo "check_two_hosts: $failures check(s) failed"; exit 1; }
 cfg_port=$(sed -n 's/^port=//p' <<<"$config_values")
 cfg_listen=$(sed -n 's/^listen=//p' <<<"$config_values")
 cfg_allow=$(sed -n 's/^allow=//p' <<<"$config_values")
+cfg_producer_host=$(sed -n 's/^producer_host=//p' <<<"$config_values")
+cfg_producer_port=$(sed -n 's/^producer_port=//p' <<<"$config_values")
 pass "link config $link_config read (port '${cfg_port}', listen '${cfg_listen}', allowlist '${cfg_allow}')"
 
 if [ -z "$port" ]; then
   if [[ "$cfg_port" =~ ^[0-9]+$ ]]; then port=$cfg_port; else
-    fail "no link port: $link_config names none and --port was not given"; hint "add 'port:' under link: or pass --port"
+    fail "no link port: $link_config names none and --port was not given"; hint "add 'port:' under link.consumer: or pass --port"
     echo "check_two_hosts: $failures check(s) failed"; exit 1
   fi
 elif [ -n "$cfg_port" ] && [ "$cfg_port" != "$port" ]; then
   fail "--port $port differs from the config's port $cfg_port"; hint "both hosts must use the same link config"
 fi
 
+# The vision node's side of the same file: where it connects to.
+if [ -n "$cfg_producer_host" ] && [ "$cfg_producer_host" != "$motion_host" ]; then
+  fail "link.producer.host is '$cfg_producer_host' but the motion host is '$motion_host': vision_node would connect elsewhere"
+  hint "set link.producer.host: $motion_host in the vision host's $link_config (or start vision_node with --motion-host $motion_host)"
+fi
+if [ -n "$cfg_producer_port" ] && [ "$cfg_producer_port" != "$port" ]; then
+  fail "link.producer.port $cfg_producer_port differs from the motion node's port $port"
+  hint "use the same port in link.consumer.port and link.producer.port"
+fi
+
 # 2. The listen address.
+case "$motion_host" in 127.*|localhost|::1) local_only=1 ;; *) local_only=0 ;; esac
 case "$cfg_listen" in
   127.*|localhost|::1)
+    if [ "$local_only" -eq 1 ]; then
+      pass "listen address '$cfg_listen' is loopback, and so is the motion host (one machine)"
+      cfg_listen_ok=1
+    fi
+    ;;
+esac
+case "${cfg_listen_ok:-0}:$cfg_listen" in
+  1:*) ;;
+  *:127.*|*:localhost|*:::1)
     fail "motion_node would listen on '$cfg_listen' (loopback only): the vision host cannot reach it"
     hint "on the motion host set the listen address to 0.0.0.0 or to its address on the vision network" ;;
   *) pass "listen address '${cfg_listen:-<default>}' is not loopback-only" ;;
@@ -109,7 +133,7 @@ if [ -z "$vision_host" ]; then
 fi
 if [ -n "$vision_host" ]; then
   case "$cfg_allow" in
-    "<none>") fail "$link_config has no allowlist; motion_node would refuse (or accept anyone)"; hint "add 'allowlist: [\"$vision_host\"]' under link:" ;;
+    "<none>") fail "$link_config has no allowlist; motion_node would refuse (or accept anyone)"; hint "add 'allowlist: [\"$vision_host/32\"]' under link.consumer:" ;;
     "<bad>") fail "the allowlist in $link_config is neither a list nor a string" ;;
     *)
       if python3 - "$vision_host" $cfg_allow <<'PY'
@@ -123,7 +147,7 @@ for entry in sys.argv[2:]:
 sys.exit(1)
 PY
       then pass "vision host $vision_host is in the allowlist ($cfg_allow)"
-      else fail "vision host $vision_host is not in the allowlist ($cfg_allow)"; hint "add \"$vision_host\" to link.allowlist in the motion host's $link_config"
+      else fail "vision host $vision_host is not in the allowlist ($cfg_allow)"; hint "add \"$vision_host/32\" to link.consumer.allowlist in the motion host's $link_config"
       fi ;;
   esac
 fi

@@ -52,9 +52,13 @@ class TwoHosts : public ::testing::Test {
   static bool namespaceExists(const std::string& name) {
     return runCommand("ip netns list | awk '{print $1}' | grep -qx " + name).status == 0;
   }
-  std::string writeLinkConfig(int port, const std::string& allowlist) {
-    std::ofstream(config_) << "link:\n  port: " << port
-                           << "\n  listen_address: 0.0.0.0\n  allowlist: " << allowlist << "\n";
+  std::string writeLinkConfig(int port, const std::string& allowlist,
+                              const std::string& producer_host = "10.77.0.2") {
+    // The layout of config/link.yaml, as the motion host would have it.
+    std::ofstream(config_) << "link:\n  consumer:\n    listen_address: 0.0.0.0\n    port: " << port
+                           << "\n    allowlist: " << allowlist
+                           << "\n  producer:\n    host: " << producer_host << "\n    port: " << port
+                           << "\n";
     return config_.string();
   }
   // Runs check_two_hosts.sh in the vision namespace, with a one-shot TCP
@@ -123,7 +127,8 @@ TEST_F(TwoHosts, CheckReportsVisionHostMissingFromAllowlist) {
   EXPECT_NE(result.output.find("FAIL  vision host 10.77.0.1 is not in the allowlist"),
             std::string::npos)
       << result.output;
-  EXPECT_NE(result.output.find("add \"10.77.0.1\" to link.allowlist"), std::string::npos)
+  EXPECT_NE(result.output.find("add \"10.77.0.1/32\" to link.consumer.allowlist"),
+            std::string::npos)
       << result.output;
 }
 
@@ -138,8 +143,8 @@ TEST_F(TwoHosts, CheckReportsAClosedPortWithTheFirewallHint) {
 }
 
 TEST_F(TwoHosts, CheckReportsLoopbackListenAddressAndBadConfig) {
-  std::ofstream(config_)
-      << "link:\n  port: 47315\n  listen_address: 127.0.0.1\n  allowlist: [\"10.77.0.1\"]\n";
+  std::ofstream(config_) << "link:\n  consumer:\n    port: 47315\n    listen_address: 127.0.0.1\n"
+                         << "    allowlist: [\"10.77.0.1\"]\n";
   auto result = checkFromVisionHost(0, "--link-config " + config_.string() + " --timeout 1");
   EXPECT_EQ(result.status, 1);
   EXPECT_NE(result.output.find("loopback only"), std::string::npos) << result.output;
@@ -148,4 +153,14 @@ TEST_F(TwoHosts, CheckReportsLoopbackListenAddressAndBadConfig) {
   result = checkFromVisionHost(0, "--link-config " + config_.string());
   EXPECT_EQ(result.status, 1);
   EXPECT_NE(result.output.find("is not valid YAML"), std::string::npos) << result.output;
+}
+
+TEST_F(TwoHosts, CheckReportsAProducerPointingElsewhere) {
+  const auto config = writeLinkConfig(47316, "[\"10.77.0.1\"]", "127.0.0.1");
+  const auto result = checkFromVisionHost(47316, "--link-config " + config);
+  EXPECT_EQ(result.status, 1) << result.output;
+  EXPECT_NE(
+      result.output.find("link.producer.host is '127.0.0.1' but the motion host is '10.77.0.2'"),
+      std::string::npos)
+      << result.output;
 }
