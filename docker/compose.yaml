@@ -16,7 +16,8 @@
 #   docker compose -f docker/compose.yaml up --build     (or docker-compose)
 #   docker/integration_test.sh                            (up, check, down)
 #
-# TT_CAN_IFACE selects another interface (e.g. can0 on a real bus).
+# TT_CAN_IFACE selects another interface (e.g. can0 on a real bus); TT_SERVES
+# the number of synthetic serves vision_node plays.
 
 x-node: &node
   network_mode: host
@@ -36,7 +37,7 @@ services:
     build:
       context: ..
       dockerfile: docker/drive_emulator.Dockerfile
-    command: ["--can", "${TT_CAN_IFACE:-vcan0}", "--config", "config/drives.yaml"]
+    command: ["--config", "config/drive_emulator.yaml", "--interface", "${TT_CAN_IFACE:-vcan0}"]
 
   motion_node:
     <<: *node
@@ -46,7 +47,8 @@ services:
       dockerfile: docker/motion_node.Dockerfile
     depends_on:
       - drive_emulator
-    command: ["--config", "config/motion.yaml", "--can", "${TT_CAN_IFACE:-vcan0}"]
+    command: ["--config-dir", "config", "--can-bus", "socketcan", "--can-if", "${TT_CAN_IFACE:-vcan0}",
+              "--stats-interval", "1"]
 
   vision_node:
     <<: *node
@@ -56,4 +58,4 @@ services:
       dockerfile: docker/vision_node.Dockerfile
     depends_on:
       - motion_node
-    command: ["--config", "config/vision.yaml"]
+    command: ["--config-dir", "config", "--source", "synthetic", "--serves", "${TT_SERVES:-50}"]

@@ -53,4 +53,4 @@ COPY config/ /opt/tt/config/
 WORKDIR /opt/tt
 USER tt
 ENTRYPOINT ["/usr/local/bin/drive_emulator"]
-CMD ["--can", "vcan0"]
+CMD ["--config", "config/drive_emulator.yaml", "--interface", "vcan0"]

@@ -8,9 +8,12 @@
 #
 #   docker/integration_test.sh [--timeout SECONDS] [--no-build]
 #
-# The log patterns can be overridden when the motion node's wording changes:
-#   TT_ENABLED_PATTERN (default "operation enabled")
-#   TT_OBSERVATIONS_PATTERN (default "observations received")
+# The motion node reports operation enabled as "servo: 7 drives configured on
+# vcan0" (its start-up ends with the drives in operation enabled) and the
+# observations in its link statistics ("received N", printed every second).
+# The extended regular expressions can be overridden if that wording changes:
+#   TT_ENABLED_PATTERN (default "servo: [0-9]+ drives configured")
+#   TT_OBSERVATIONS_PATTERN (default "received [1-9][0-9]*")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,14 +23,14 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --timeout) timeout_s=${2:?--timeout needs seconds}; shift 2 ;;
     --no-build) build=0; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "integration_test: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
 case "$timeout_s" in ''|*[!0-9]*) echo "integration_test: --timeout '$timeout_s' is not a whole number of seconds" >&2; exit 2 ;; esac
 
-enabled_pattern=${TT_ENABLED_PATTERN:-operation enabled}
-observations_pattern=${TT_OBSERVATIONS_PATTERN:-observations received}
+enabled_pattern=${TT_ENABLED_PATTERN:-servo: [0-9]+ drives configured}
+observations_pattern=${TT_OBSERVATIONS_PATTERN:-received [1-9][0-9]*}
 iface=${TT_CAN_IFACE:-vcan0}
 compose_file=docker/compose.yaml
 cannot_run() { echo "integration_test: cannot run here: $*" >&2; exit 77; }
@@ -69,8 +72,8 @@ observed=0
 while :; do
   elapsed=$(( $(date +%s) - start ))
   logs=$("${compose[@]}" logs --no-color motion_node 2>&1 || true)
-  grep -qi -- "$enabled_pattern" <<<"$logs" && enabled=1
-  grep -qi -- "$observations_pattern" <<<"$logs" && observed=1
+  grep -Eqi -- "$enabled_pattern" <<<"$logs" && enabled=1
+  grep -Eqi -- "$observations_pattern" <<<"$logs" && observed=1
   if [ "$enabled" -eq 1 ] && [ "$observed" -eq 1 ]; then
     echo "integration_test: PASSED after ${elapsed}s: drives operation enabled, observations received"
     exit 0

@@ -53,4 +53,4 @@ COPY config/ /opt/tt/config/
 WORKDIR /opt/tt
 USER tt
 ENTRYPOINT ["/usr/local/bin/motion_node"]
-CMD ["--config", "config/motion.yaml"]
+CMD ["--config-dir", "config", "--can-bus", "socketcan", "--can-if", "vcan0"]

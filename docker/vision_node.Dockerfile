@@ -53,4 +53,4 @@ COPY config/ /opt/tt/config/
 WORKDIR /opt/tt
 USER tt
 ENTRYPOINT ["/usr/local/bin/vision_node"]
-CMD ["--config", "config/vision.yaml"]
+CMD ["--config-dir", "config", "--source", "synthetic"]

@@ -82,6 +82,28 @@ TEST_F(Compose, FileIsValidAndRunsTheThreeNodesOnTheHostNetwork) {
   EXPECT_TRUE(services["vision_node"]["depends_on"]["motion_node"].IsDefined());
 }
 
+TEST_F(Compose, ConfigArgumentsNameFilesTheImagesCarry) {
+  // The images hold config/ at /opt/tt/config with /opt/tt the working
+  // directory, so "config/x.yaml" in a command must exist in the source tree.
+  const auto result = config(sourceRoot() / "docker/compose.yaml");
+  ASSERT_EQ(result.status, 0) << result.errors;
+  const YAML::Node services = YAML::Load(result.output)["services"];
+  int checked = 0;
+  for (const auto& service : services) {
+    const YAML::Node command = service.second["command"];
+    for (std::size_t i = 0; i + 1 < command.size(); ++i) {
+      const std::string flag = command[i].as<std::string>();
+      if (flag == "--config" || flag == "-c" || flag == "--config-dir") {
+        const fs::path path = sourceRoot() / command[i + 1].as<std::string>();
+        EXPECT_TRUE(flag == "--config-dir" ? fs::is_directory(path) : fs::is_regular_file(path))
+            << service.first.as<std::string>() << ": " << flag << " " << path;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3);  // one per service
+}
+
 TEST_F(Compose, CanInterfaceComesFromTheEnvironment) {
   const auto result = config(sourceRoot() / "docker/compose.yaml", "TT_CAN_IFACE=can1");
   ASSERT_EQ(result.status, 0) << result.errors;
