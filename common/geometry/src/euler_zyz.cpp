@@ -39,7 +39,18 @@ Matrix3 rotZ(double angle) noexcept {
 }
 
 Matrix3 rotationFromZyz(const Vector3& euler) noexcept {
-  return rotZ(euler.x()) * rotY(euler.y()) * rotZ(euler.z());
+  // Rz(a) Ry(b) Rz(g) multiplied out: six trig calls, no matrix products.
+  const double ca = std::cos(euler.x());
+  const double sa = std::sin(euler.x());
+  const double cb = std::cos(euler.y());
+  const double sb = std::sin(euler.y());
+  const double cg = std::cos(euler.z());
+  const double sg = std::sin(euler.z());
+  Matrix3 r;
+  r << ca * cb * cg - sa * sg, -ca * cb * sg - sa * cg, ca * sb,  //
+      sa * cb * cg + ca * sg, -sa * cb * sg + ca * cg, sa * sb,   //
+      -sb * cg, sb * sg, cb;
+  return r;
 }
 
 EulerStatus zyzFromRotation(const Matrix3& r, Vector3& euler) noexcept {

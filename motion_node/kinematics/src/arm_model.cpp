@@ -54,6 +54,8 @@ ArmModel ArmModel::fromConfig(const tt::config::Reader& root) {
     dh.alpha = j.get<double>("alpha", -kPi, kPi);
     dh.d = j.get<double>("d", -2.0, 2.0);
     dh.theta_offset = j.get<double>("theta_offset", -kPi, kPi);
+    dh.cos_alpha = std::cos(dh.alpha);
+    dh.sin_alpha = std::sin(dh.alpha);
     reach += std::hypot(dh.a, dh.d);
     model.limits_.lower(i) = j.get<double>("min", -2 * kPi, 2 * kPi);
     model.limits_.upper(i) = j.get<double>("max", -2 * kPi, 2 * kPi);

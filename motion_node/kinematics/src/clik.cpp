@@ -24,8 +24,13 @@ void jointVelocityBounds(const ArmModel& model, const JointVector& q, const Join
     const auto brake = [&](double room) {
       return a_dt * std::max(0.0, std::sqrt(2.0 * room / (a_dt * period)) - 0.5);
     };
-    const double pos_hi = std::min(room_up / period, brake(room_up));
-    const double pos_lo = -std::min(room_down / period, brake(room_down));
+    // Far from a limit the braking bound is above the velocity limit: skip its sqrt.
+    const double far = lim.max_velocity(i) *
+                       (lim.max_velocity(i) / (2.0 * lim.max_acceleration(i)) + 2.0 * period);
+    const double pos_hi =
+        room_up > far ? room_up / period : std::min(room_up / period, brake(room_up));
+    const double pos_lo =
+        -(room_down > far ? room_down / period : std::min(room_down / period, brake(room_down)));
     const double vel_hi = std::min(lim.max_velocity(i), pos_hi);
     const double vel_lo = std::max(-lim.max_velocity(i), pos_lo);
     const double hi = std::min(vel_hi, qd_prev(i) + a_dt);

@@ -10,8 +10,8 @@ void forwardKinematics(const ArmModel& model, const JointVector& q, KinematicsDa
     const DhParameters& dh = model.dh()[static_cast<std::size_t>(i)];
     const double ct = std::cos(q(i) + dh.theta_offset);
     const double st = std::sin(q(i) + dh.theta_offset);
-    const double ca = std::cos(dh.alpha);
-    const double sa = std::sin(dh.alpha);
+    const double ca = dh.cos_alpha;
+    const double sa = dh.sin_alpha;
     // A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha), applied as rotation + translation.
     Matrix3 rot;
     rot << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0, sa, ca;

@@ -20,6 +20,8 @@ struct DhParameters {
   double alpha = 0.0;
   double d = 0.0;
   double theta_offset = 0.0;
+  double cos_alpha = 1.0;  ///< cached at load: FK needs no trig of constants
+  double sin_alpha = 0.0;
 };
 
 /// Per-joint limits (rad, rad/s, rad/s^2) as read from the config.
