@@ -13,7 +13,8 @@ flight:
   # 2010) gives 1.1e-3. 0 disables the Magnus term (the paper's model).
   magnus_km: 0.0011
   # RK4 step; event times (table, net, plane) are located exactly inside a step.
-  step_s: 0.002
+  # 5 ms keeps the RK4 error below 1e-6 m over a flight (tests compare with 1e-5 s).
+  step_s: 0.005
 
 bounce:
   # linear: the paper's v+ = K v- + b. spin: restitution + Coulomb friction

@@ -57,10 +57,11 @@ FlightEnd flyFor(const ball::BallModel& m, const Vec3& p0, const Vec3& v0, const
 }
 
 // Outgoing velocity landing at `target` (z = ball radius) after `duration`.
+// `jac` / `have_jac` carry the Jacobian between calls: it changes little
+// between the nearby problems one plan solves.
 bool solveOutgoing(const ball::BallModel& m, const Vec3& p0, const Vec3& spin, const Vec3& target,
-                   double duration, Vec3& v, double& z_at_net) noexcept {
-  Eigen::Matrix3d jac = Eigen::Matrix3d::Zero();
-  bool have_jac = false;
+                   double duration, Vec3& v, double& z_at_net, Eigen::Matrix3d& jac,
+                   bool& have_jac) noexcept {
   for (int iter = 0; iter < 20; ++iter) {
     const FlightEnd end = flyFor(m, p0, v, spin, duration);
     const Vec3 r = end.position - target;
@@ -68,7 +69,7 @@ bool solveOutgoing(const ball::BallModel& m, const Vec3& p0, const Vec3& spin, c
     if (r.norm() < 1e-5) {
       return true;
     }
-    if (!have_jac || iter % 4 == 3) {
+    if (!have_jac || iter % 4 == 3) {  // chord Newton, refreshed every 4 iterations
       // Forward differences; reused between refreshes (chord Newton).
       for (int k = 0; k < 3; ++k) {
         Vec3 dv = v;
@@ -197,14 +198,18 @@ StrikePlan ReturnPlanner::plan(const PlanRequest& req) const noexcept {
   Vec3 v_out = Vec3::Zero();
   double z_at_net = 0.0;
   bool converged = false;
+  Eigen::Matrix3d jac = Eigen::Matrix3d::Zero();
+  bool have_jac = false;
+  const double g = model_.flight.gravity;
+  // Drag-free ballistic start; later iterations warm-start from the last answer.
+  v_out = (target - in.position) / duration + Vec3(0, 0, 0.5 * g * duration);
   for (int outer = 0; outer < 6; ++outer) {
     // 1. Outgoing velocity; raise the arc (longer flight) until it clears the net.
-    const double g = model_.flight.gravity;
-    v_out = (target - in.position) / duration + Vec3(0, 0, 0.5 * g * duration);
     bool flight_ok = false;
     double failing = 0.0;  // longest flight time known not to clear the net
     for (;;) {
-      if (!solveOutgoing(model_, in.position, spin_out, target, duration, v_out, z_at_net)) {
+      if (!solveOutgoing(model_, in.position, spin_out, target, duration, v_out, z_at_net, jac,
+                         have_jac)) {
         out.status = PlanStatus::kNoConvergence;
         return out;
       }
@@ -227,7 +232,7 @@ StrikePlan ReturnPlanner::plan(const PlanRequest& req) const noexcept {
         const double mid = 0.5 * (failing + passing);
         Vec3 v = v_pass;
         double z = 0.0;
-        if (!solveOutgoing(model_, in.position, spin_out, target, mid, v, z)) {
+        if (!solveOutgoing(model_, in.position, spin_out, target, mid, v, z, jac, have_jac)) {
           break;
         }
         if (z >= required_z) {
