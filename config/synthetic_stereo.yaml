@@ -10,6 +10,11 @@ render:
   noise_sigma: 2.0
   ball_colour: orange   # orange | white
   ball_radius_m: 0.02
+  # Share of the light on the ball that is diffuse; the rest comes from one
+  # lamp above (Lambert shading). Competition halls light the table evenly
+  # from many luminaires (ITTF: >= 1000 lux, uniform), so 0.5; 0.3 is one
+  # harsh lamp, whose dark lower rim biases detected centres upward.
+  ambient_light: 0.5
   # Anti-aliasing: spatial_samples^2 rays per pixel, each at time_samples
   # instants of the exposure (16 x 4 = 64 samples: smooth edges and blur).
   spatial_samples: 4

@@ -11,3 +11,8 @@ if(TARGET tt_synthetic_stereo)
   tt_test(tt_synthetic_stereo_tests SOURCES synthetic_stereo_test.cpp
     DEPS tt_synthetic_stereo opencv_imgproc LABELS integration)
 endif()
+# The vision_node job end to end; needs the synthetic source from sim/.
+if(TARGET tt_synthetic_stereo)
+  tt_test(tt_vision_app_tests SOURCES vision_app_test.cpp
+    DEPS tt_vision_app tt_link LABELS integration TIMEOUT 600)
+endif()

@@ -87,6 +87,9 @@ Evaluation evaluate(const std::vector<FrameTruth>& truth,
     if (detectable(truth[i], settings)) {
       ++e.detectable;
       e.detected += scored_frame[i] != 0 ? 1 : 0;
+      if (scored_frame[i] == 0) {
+        e.missed.push_back(i);
+      }
     }
   }
   return e;

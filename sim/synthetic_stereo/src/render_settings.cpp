@@ -16,6 +16,7 @@ RenderSettings readRenderSettings(const config::Reader& root) {
   s.ball_colour = r.getEnum("ball_colour", {"orange", "white"}) == "white" ? BallColour::kWhite
                                                                            : BallColour::kOrange;
   s.ball_radius = r.get<double>("ball_radius_m", 0.005, 0.1);
+  s.ambient_light = r.get<double>("ambient_light", 0.0, 1.0);
   s.spatial_samples = r.get<int>("spatial_samples", 1, 8);
   s.time_samples = r.get<int>("time_samples", 1, 16);
   s.static_distractors = r.get<bool>("static_distractors");

@@ -420,7 +420,8 @@ std::array<int, 2> StereoRenderer::renderRoi(View& view, const cv::Rect& roi, in
           const double diffuse = std::max(0.0, n.dot(kLight));
           const Eigen::Vector3d reflected = 2.0 * n.dot(kLight) * n - kLight;
           const double spec = std::pow(std::max(0.0, reflected.dot(view_dir)), 30.0);
-          const float shade = static_cast<float>(0.32 + 0.68 * diffuse);
+          const float shade = static_cast<float>(settings_.ambient_light +
+                                                 (1.0 - settings_.ambient_light) * diffuse);
           sum +=
               sphere.colour * shade + Colour::Constant(static_cast<float>(sphere.specular * spec));
         }

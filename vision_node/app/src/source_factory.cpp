@@ -89,6 +89,9 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   if (options.drop_probability >= 0.0) {
     render.drop_probability = options.drop_probability;
   }
+  if (options.ambient_light >= 0.0) {
+    render.ambient_light = options.ambient_light;
+  }
   render.seed = options.seed;
   const ball::BallConfig ball = ball::loadBallConfig(options.config_dir + "/ball.yaml");
   ball::ServeRange range = ball.serve;

@@ -38,7 +38,8 @@ struct Evaluation {
   Eigen::Vector3d bias_m = Eigen::Vector3d::Zero();  ///< mean error vector
   Eigen::Vector3d rms_axis_m = Eigen::Vector3d::Zero();
   std::uint64_t detectable = 0;
-  std::uint64_t detected = 0;  ///< detectable frames with a scored observation
+  std::uint64_t detected = 0;         ///< detectable frames with a scored observation
+  std::vector<std::uint64_t> missed;  ///< detectable frames without one (diagnostics)
   [[nodiscard]] double recall() const noexcept {
     return detectable > 0 ? static_cast<double>(detected) / static_cast<double>(detectable) : 0.0;
   }

@@ -18,7 +18,10 @@ struct RenderSettings {
   double exposure_s = 0.002;  ///< shutter time; motion blur spans it
   double noise_sigma = 2.0;   ///< Gaussian sensor noise, 8-bit levels, per channel
   BallColour ball_colour = BallColour::kOrange;
-  double ball_radius = 0.02;       ///< m
+  double ball_radius = 0.02;  ///< m
+  /// Share of the light on the ball that is diffuse (from everywhere); the
+  /// rest comes from one lamp above. 0.5: a hall with many luminaires.
+  double ambient_light = 0.5;
   int spatial_samples = 4;         ///< per pixel axis (4 -> 16 sub-pixel rays)
   int time_samples = 4;            ///< exposure instants per sub-pixel ray
   bool static_distractors = true;  ///< orange poster, disc and mat in the scene

@@ -29,7 +29,8 @@ struct AppOptions {
   double speed_max = 0.0;
   double noise_sigma = -1.0;  ///< < 0: synthetic_stereo.yaml
   double drop_probability = -1.0;
-  bool quiet = false;  ///< no progress lines
+  double ambient_light = -1.0;  ///< < 0: synthetic_stereo.yaml
+  bool quiet = false;           ///< no progress lines
 };
 
 /// Sorted samples with percentiles.
