@@ -15,9 +15,10 @@ robot:
     # joint 2 (shoulder pitch) axis is then parallel to world y (paper, 5).
     base_rpy: [3.14159265358979, 0.17453292519943, 0.0]
   # Standard DH (a_i = 0, DESIGN.md section 4): A_i = Rz(theta_i + theta_offset) Tz(d) Tx(a) Rx(alpha).
-  # Limits: human-inspired ranges of an adult arm (shoulder, elbow, forearm and
-  # wrist ranges of motion, AAOS/Norkin-White tables), narrowed where a human
-  # range would put the racket into the torso. Speeds: the paper's wrist speed
+  # Limits: human-inspired ranges of motion of an adult arm (typical clinical
+  # values: shoulder flexion about 180 deg, extension 50, humeral rotation 70-90
+  # each way, elbow flexion 145, pronation/supination 80-90, wrist flexion 80,
+  # extension 70), per joint below with what we changed. Speeds: the paper's wrist speed
   # of 3 m/s over a 0.57 m arm needs about 5 rad/s at the shoulder; wrist
   # joints are lighter and faster. Accelerations: what a harmonic-drive joint
   # of this size reaches (our choice), enough to start a 0.36 s stroke from rest.
@@ -32,7 +33,7 @@ robot:
       alpha: -1.5707963267949
       d: 0.0
       theta_offset: 0.0
-      min: -1.9
+      min: -1.9                 # +-109 deg: horizontal ab/adduction of the raised arm, widened for right-side strokes
       max: 1.9
       max_velocity: 5.0
       max_acceleration: 40.0
@@ -42,7 +43,7 @@ robot:
       alpha: 1.5707963267949
       d: 0.0
       theta_offset: 0.0
-      min: -2.618
+      min: -2.618               # flexion 150 deg (negative = forward), extension 50 deg (max)
       max: 0.8727
       max_velocity: 5.0
       max_acceleration: 40.0
@@ -52,7 +53,7 @@ robot:
       alpha: 1.5707963267949
       d: 0.30                   # upper arm length
       theta_offset: 0.0
-      min: -1.75
+      min: -1.75                # +-100 deg humeral rotation: 10-30 deg beyond human so the loop stroke pose is inside
       max: 1.75
       max_velocity: 6.0
       max_acceleration: 50.0
@@ -62,7 +63,7 @@ robot:
       alpha: -1.5707963267949
       d: 0.0
       theta_offset: 0.0
-      min: 0.0
+      min: 0.0                  # 0 = straight arm (singular) to 143 deg flexion
       max: 2.5
       max_velocity: 6.0
       max_acceleration: 50.0
@@ -72,7 +73,7 @@ robot:
       alpha: -1.5707963267949
       d: 0.27                   # forearm length
       theta_offset: 0.0
-      min: -1.5708
+      min: -1.5708              # +-90 deg pronation/supination
       max: 1.5708
       max_velocity: 8.0
       max_acceleration: 80.0
@@ -82,7 +83,7 @@ robot:
       alpha: 1.5707963267949
       d: 0.0
       theta_offset: 0.0
-      min: -1.22
+      min: -1.22                # extension 70 deg to flexion 80 deg (max)
       max: 1.4
       max_velocity: 8.0
       max_acceleration: 80.0
@@ -92,7 +93,7 @@ robot:
       alpha: 0.0
       d: 0.20                   # wrist centre to racket centre (DESIGN.md 4)
       theta_offset: 0.0
-      min: -2.0
+      min: -2.0                 # +-115 deg about the handle: no human counterpart, our choice
       max: 2.0
       max_velocity: 8.0
       max_acceleration: 80.0
