@@ -43,9 +43,13 @@ detector:
     min_fill: 0.75
     max_candidates: 4
   edge:
-    # Rays cast from the blob centre; crossing of the half level found by
-    # linear interpolation between bilinear samples step_px apart.
+    # Rays cast from the blob centre, sampled bilinearly every step_px; the
+    # edge is where the signal crosses halfway between the ball and the
+    # background. Second pass: both levels are taken rim_offset_px inside and
+    # outside the first fit's rim on each ray, so the shaded (darker) side of
+    # the ball keeps its own, lower level and is not pulled inward.
     rays: 64
+    rim_offset_px: 1.5
     step_px: 0.25
     # Inside minus background of the edge signal along a ray (DN).
     min_contrast: 25.0
@@ -57,6 +61,9 @@ detector:
     # Rejects an ellipse whose inlier RMS distance exceeds this (px).
     max_rms_px: 0.6
     min_inlier_fraction: 0.5
+    # Share of the pixels inside 0.7 x the fitted radius that must pass the
+    # segmentation: the ball's core is ball-coloured, a ring of clutter is not.
+    min_core_fill: 0.5
 stereo:
   # A pair is a match only if the undistorted centres lie this close to each
   # other's epipolar lines (px, symmetric distance).
@@ -65,6 +72,12 @@ stereo:
   max_reprojection_px: 1.5
   # Gauss-Newton iterations refining the linear (DLT) point.
   refine_iterations: 10
-  # Points must be in front of both cameras, inside this working volume (world, m).
-  min_world: [-3.0, -2.5, -0.8]
+  # Ball radius (m) and the largest relative difference between a camera's
+  # detected image radius and the one expected at the triangulated distance:
+  # a round orange object of the wrong size for its depth is not the ball.
+  ball_radius_m: 0.02
+  max_radius_error: 0.35
+  # Points must be in front of both cameras, inside this working volume
+  # (world, m): above the floor's orange mat, in front of the back wall.
+  min_world: [-3.0, -2.5, -0.3]
   max_world: [4.0, 2.5, 3.0]

@@ -9,3 +9,8 @@ tt_test(tt_calibration_tests SOURCES table_registration_test.cpp DEPS tt_calibra
 # Real images from the opencv-doc package (skips cleanly without it); slowish.
 tt_test(tt_calibration_opencv_tests SOURCES stereo_calibration_test.cpp DEPS tt_calibration
   opencv_imgcodecs LABELS integration)
+# sim/ is absent in the sanitizer build.
+if(TARGET tt_synthetic_stereo)
+  tt_test(tt_vision_detect_sequence_tests SOURCES synthetic_recall_test.cpp
+    DEPS tt_detection tt_stereo tt_synthetic_stereo tt_ball LABELS integration TIMEOUT 600)
+endif()

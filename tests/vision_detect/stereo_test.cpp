@@ -182,3 +182,32 @@ TEST(StereoConfig, BadValuesNameTheKey) {
 
 }  // namespace
 }  // namespace tt::stereo
+
+namespace tt::stereo {
+namespace {
+
+TEST(TriangulatorBall, SizeCheckRejectsRoundThingsOfTheWrongSize) {
+  const camera::StereoRig rig = camera::loadStereoRig(std::string(TT_CONFIG_DIR) + "/cameras.yaml");
+  const Triangulator t(rig, StereoConfig{});
+  const Eigen::Vector3d p(0.3, 0.2, 0.25);
+  BallMeasurement l, r;
+  ASSERT_TRUE(rig.left.project(p, l.centre_px) && rig.right.project(p, r.centre_px));
+  const double el = t.expectedRadiusPx(camera::Side::kLeft, p);
+  const double er = t.expectedRadiusPx(camera::Side::kRight, p);
+  // Closed form: distance from the left camera and f r / sqrt(d^2 - r^2).
+  const double d = (rig.left.centreInWorld() - p).norm();
+  const double f = 0.5 * (rig.left.intrinsics().fx + rig.left.intrinsics().fy);
+  EXPECT_NEAR(el, f * 0.02 / std::sqrt(d * d - 0.02 * 0.02), 1e-9);
+  l.radius_px = el * 1.1;
+  r.radius_px = er * 0.9;
+  StereoPoint out;
+  EXPECT_EQ(t.triangulateBall(l, r, out), StereoStatus::kOk);
+  EXPECT_NEAR(out.radius_ratio[0], 1.1, 1e-9);
+  r.radius_px = er * 2.0;  // e.g. an orange disc on the wall far behind
+  EXPECT_EQ(t.triangulateBall(l, r, out), StereoStatus::kSizeMismatch);
+  r.radius_px = 0.0;  // unknown: no check for that camera
+  EXPECT_EQ(t.triangulateBall(l, r, out), StereoStatus::kOk);
+}
+
+}  // namespace
+}  // namespace tt::stereo

@@ -151,7 +151,8 @@ bool Detector::refine(const cv::Mat& bgr, const Blob& blob, Detection& out) noex
   // Two passes: the second casts its rays from the fitted centre, so every
   // ray crosses the edge near-perpendicularly with well-placed levels.
   for (int pass = 0; pass < 2; ++pass) {
-    const int n = findSubpixelEdge(bgr, classifier_, centre, radius, config_.edge, edge_points_);
+    const int n =
+        findSubpixelEdge(bgr, classifier_, centre, radius, config_.edge, pass > 0, edge_points_);
     if (n < config_.edge.min_points) return false;
     const std::span<const Eigen::Vector2d> points(edge_points_.data(), static_cast<std::size_t>(n));
     Ellipse start = have_fit ? fit.ellipse : Ellipse::circle(centre, radius);
@@ -183,6 +184,25 @@ bool Detector::refine(const cv::Mat& bgr, const Blob& blob, Detection& out) noex
       minor < config_.shape.min_axis_ratio * major) {
     return false;
   }
+  // The fitted disc's core must be ball-coloured: rejects edge-consistent
+  // rings of texture (noise, clutter) around a non-ball centre.
+  const double core = 0.7 * minor;
+  int inside = 0, ball = 0;
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - core)));
+  const int x1 = std::min(bgr.cols - 1, static_cast<int>(std::ceil(centre.x() + core)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - core)));
+  const int y1 = std::min(bgr.rows - 1, static_cast<int>(std::ceil(centre.y() + core)));
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint8_t* row = bgr.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const double dx = x - centre.x(), dy = y - centre.y();
+      if (dx * dx + dy * dy > core * core) continue;
+      ++inside;
+      const std::uint8_t* p = row + 3 * x;
+      ball += classifier_.isBall(p[0], p[1], p[2]) ? 1 : 0;
+    }
+  }
+  if (inside == 0 || ball < config_.fit.min_core_fill * inside) return false;
   out.u = centre.x();
   out.v = centre.y();
   out.covariance = fit.centre_covariance;

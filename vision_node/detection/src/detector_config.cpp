@@ -51,6 +51,7 @@ DetectorConfig readDetectorConfig(const tt::config::Reader& d) {
     auto& g = c.edge;
     g.rays = s->getOr<int>("rays", g.rays, 8, 1024);
     g.step_px = s->getOr<double>("step_px", g.step_px, 0.05, 1.0);
+    g.rim_offset_px = s->getOr<double>("rim_offset_px", g.rim_offset_px, 0.0, 10.0);
     g.min_contrast = s->getOr<double>("min_contrast", g.min_contrast, 1.0, 1020.0);
     g.min_points = s->getOr<int>("min_points", g.min_points, 6, 1024);
     if (g.min_points > g.rays) s->fail("min_points", "must not exceed rays");
@@ -62,6 +63,7 @@ DetectorConfig readDetectorConfig(const tt::config::Reader& d) {
     g.max_rms_px = s->getOr<double>("max_rms_px", g.max_rms_px, 0.01, 10.0);
     g.min_inlier_fraction =
         s->getOr<double>("min_inlier_fraction", g.min_inlier_fraction, 0.1, 1.0);
+    g.min_core_fill = s->getOr<double>("min_core_fill", g.min_core_fill, 0.0, 1.0);
   }
   return c;
 }

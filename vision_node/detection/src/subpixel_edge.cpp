@@ -29,11 +29,13 @@ bool sampleSignal(const cv::Mat& bgr, const ColorClassifier& classifier, double 
 
 int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
                      const Eigen::Vector2d& centre, double radius, const EdgeConfig& config,
-                     std::span<Eigen::Vector2d> out) noexcept {
+                     bool rim_levels, std::span<Eigen::Vector2d> out) noexcept {
   const int rays = std::min(config.rays, static_cast<int>(out.size()));
   const double step = config.step_px;
-  const double t_inner = 0.6 * radius;
-  const double t_outer = 1.6 * radius + 2.0;
+  const bool rim = rim_levels && config.rim_offset_px > 0.0;
+  const double w = config.rim_offset_px;
+  const double t_inner = rim ? std::max(radius - w, 0.3 * radius) : 0.6 * radius;
+  const double t_outer = rim ? radius + w : 1.6 * radius + 2.0;
   int found = 0;
   for (int k = 0; k < rays; ++k) {
     const double angle = 2.0 * std::numbers::pi * (k + 0.5) / rays;
@@ -46,23 +48,32 @@ int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
     // across the ball) and background level (beyond the edge).
     float inside = 0.0F;
     int inside_n = 0;
-    for (double t = 0.2 * radius; t <= t_inner; t += std::max(step, 0.2 * radius)) {
-      float v;
-      if (at(t, v)) {
-        inside += v;
-        ++inside_n;
-      }
-    }
     float out_a, out_b;
-    if (inside_n == 0 || !at(t_outer, out_a) || !at(t_outer + 1.0, out_b)) continue;
-    inside /= static_cast<float>(inside_n);
+    if (rim) {
+      float a, b;
+      if (at(t_inner, a) && at(std::max(t_inner - 0.5, 0.0), b)) {
+        inside = 0.5F * (a + b);
+        inside_n = 1;
+      }
+      if (inside_n == 0 || !at(t_outer, out_a) || !at(t_outer + 0.5, out_b)) continue;
+    } else {
+      for (double t = 0.2 * radius; t <= t_inner; t += std::max(step, 0.2 * radius)) {
+        float v;
+        if (at(t, v)) {
+          inside += v;
+          ++inside_n;
+        }
+      }
+      if (inside_n == 0 || !at(t_outer, out_a) || !at(t_outer + 1.0, out_b)) continue;
+      inside /= static_cast<float>(inside_n);
+    }
     const float outside = 0.5F * (out_a + out_b);
     if (inside - outside < static_cast<float>(config.min_contrast)) continue;
     const float level = 0.5F * (inside + outside);
     float previous;
     if (!at(t_inner, previous)) continue;
     double crossing = -1.0;
-    for (double t = t_inner + step; t <= t_outer; t += step) {
+    for (double t = t_inner + step; t <= t_outer + 1e-9; t += step) {
       float v;
       if (!at(t, v)) break;
       if (previous >= level && v < level) {

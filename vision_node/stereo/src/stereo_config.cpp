@@ -21,6 +21,8 @@ StereoConfig readStereoConfig(const tt::config::Reader& s) {
   c.max_reprojection_px =
       s.getOr<double>("max_reprojection_px", c.max_reprojection_px, 0.01, 100.0);
   c.refine_iterations = s.getOr<int>("refine_iterations", c.refine_iterations, 0, 100);
+  c.ball_radius_m = s.getOr<double>("ball_radius_m", c.ball_radius_m, 0.001, 1.0);
+  c.max_radius_error = s.getOr<double>("max_radius_error", c.max_radius_error, 0.01, 10.0);
   c.min_world = readPoint(s, "min_world", c.min_world);
   c.max_world = readPoint(s, "max_world", c.max_world);
   if ((c.min_world.array() >= c.max_world.array()).any()) {

@@ -46,6 +46,8 @@ const char* toString(StereoStatus status) noexcept {
       return "outside volume";
     case StereoStatus::kReprojectionTooLarge:
       return "reprojection too large";
+    case StereoStatus::kSizeMismatch:
+      return "size mismatch";
   }
   return "unknown";
 }
@@ -145,6 +147,33 @@ StereoStatus Triangulator::triangulate(const Eigen::Vector2d& left_px,
     return StereoStatus::kReprojectionTooLarge;
   }
   return StereoStatus::kOk;
+}
+
+double Triangulator::expectedRadiusPx(camera::Side side, const Eigen::Vector3d& p) const noexcept {
+  const camera::CameraModel& cam = rig_.camera(side);
+  const double distance = (cam.centreInWorld() - p).norm();
+  const double r = config_.ball_radius_m;
+  if (!(distance > r)) return 0.0;
+  // Angular radius asin(r / d), through the mean focal length.
+  const double f = 0.5 * (cam.intrinsics().fx + cam.intrinsics().fy);
+  return f * std::tan(std::asin(r / distance));
+}
+
+StereoStatus Triangulator::triangulateBall(const BallMeasurement& left,
+                                           const BallMeasurement& right,
+                                           StereoPoint& out) const noexcept {
+  const StereoStatus status =
+      triangulate(left.centre_px, left.covariance, right.centre_px, right.covariance, out);
+  if (status != StereoStatus::kOk) return status;
+  const BallMeasurement* m[2] = {&left, &right};
+  bool consistent = true;
+  for (int i = 0; i < 2; ++i) {
+    if (!(m[i]->radius_px > 0.0)) continue;
+    const double expected = expectedRadiusPx(static_cast<camera::Side>(i), out.position);
+    out.radius_ratio[i] = expected > 0.0 ? m[i]->radius_px / expected : 0.0;
+    if (!(std::abs(out.radius_ratio[i] - 1.0) <= config_.max_radius_error)) consistent = false;
+  }
+  return consistent ? StereoStatus::kOk : StereoStatus::kSizeMismatch;
 }
 
 }  // namespace tt::stereo

@@ -54,6 +54,9 @@ struct EdgeConfig {
   double step_px = 0.25;
   /// Inside level minus outside level along a ray, DN of the edge signal.
   double min_contrast = 25.0;
+  /// Second pass: per-ray levels sampled this far inside / outside the rim
+  /// of the first fit (px); <= 0 keeps the first pass's levels.
+  double rim_offset_px = 1.5;
   /// Edge points needed for a fit.
   int min_points = 16;
 };
@@ -65,6 +68,9 @@ struct FitConfig {
   double max_rms_px = 0.6;
   /// Fraction of rays that must end as inliers.
   double min_inlier_fraction = 0.5;
+  /// Share of the pixels within 0.7 of the fitted minor radius that must pass
+  /// the segmentation (the ball's core is ball-coloured).
+  double min_core_fill = 0.5;
 };
 
 struct DetectorConfig {

@@ -20,8 +20,11 @@ bool sampleSignal(const cv::Mat& bgr, const ColorClassifier& classifier, double 
                   float& value) noexcept;
 
 /// Writes up to out.size() edge points; returns how many rays gave one.
+/// With `rim_levels` (a refined centre and radius), each ray's inside and
+/// background levels are sampled config.rim_offset_px either side of the
+/// rim instead of over the ball's inner part and well outside it.
 int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
                      const Eigen::Vector2d& centre, double radius, const EdgeConfig& config,
-                     std::span<Eigen::Vector2d> out) noexcept;
+                     bool rim_levels, std::span<Eigen::Vector2d> out) noexcept;
 
 }  // namespace tt::detection

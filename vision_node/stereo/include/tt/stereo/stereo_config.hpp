@@ -15,8 +15,13 @@ struct StereoConfig {
   /// Largest RMS reprojection residual (px) of the refined point.
   double max_reprojection_px = 1.5;
   int refine_iterations = 10;
+  /// The ball's radius (m) and how far (fraction) each camera's detected
+  /// image radius may differ from the one expected at the triangulated depth:
+  /// a round orange thing of the wrong size for its distance is not the ball.
+  double ball_radius_m = 0.02;
+  double max_radius_error = 0.35;
   /// Working volume in world coordinates (m); points outside are rejected.
-  Eigen::Vector3d min_world{-3.0, -2.5, -0.8};
+  Eigen::Vector3d min_world{-3.0, -2.5, -0.3};
   Eigen::Vector3d max_world{4.0, 2.5, 3.0};
 };
 

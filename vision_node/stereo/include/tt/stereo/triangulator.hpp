@@ -19,11 +19,19 @@ namespace tt::stereo {
 
 enum class StereoStatus : std::uint8_t {
   kOk,
-  kEpipolarMismatch,     // the two centres are not images of one point
-  kDegenerate,           // rays (nearly) parallel or non-finite input
-  kBehindCamera,         // the point is not in front of both cameras
-  kOutsideVolume,        // outside the configured working volume
-  kReprojectionTooLarge  // refined residual above max_reprojection_px
+  kEpipolarMismatch,      // the two centres are not images of one point
+  kDegenerate,            // rays (nearly) parallel or non-finite input
+  kBehindCamera,          // the point is not in front of both cameras
+  kOutsideVolume,         // outside the configured working volume
+  kReprojectionTooLarge,  // refined residual above max_reprojection_px
+  kSizeMismatch           // image radius inconsistent with the depth
+};
+
+/// One camera's ball centre as the detector reports it.
+struct BallMeasurement {
+  Eigen::Vector2d centre_px{0.0, 0.0};                  // distorted pixels
+  Eigen::Matrix2d covariance{Eigen::Matrix2d::Zero()};  // px^2
+  double radius_px = 0.0;  // <= 0: unknown, no size check for this camera
 };
 
 const char* toString(StereoStatus status) noexcept;
@@ -36,6 +44,8 @@ struct StereoPoint {
   Eigen::Vector3d linear_position{Eigen::Vector3d::Zero()};
   double epipolar_px = 0.0;          // max of both epipolar distances
   double reprojection_rms_px = 0.0;  // refined, over the 4 residuals
+  /// Detected over expected image radius per camera (triangulateBall only).
+  double radius_ratio[2] = {0.0, 0.0};
   int iterations = 0;
 };
 
@@ -49,6 +59,15 @@ class Triangulator {
   StereoStatus triangulate(const Eigen::Vector2d& left_px, const Eigen::Matrix2d& left_cov,
                            const Eigen::Vector2d& right_px, const Eigen::Matrix2d& right_cov,
                            StereoPoint& out) const noexcept;
+
+  /// triangulate() plus the size check: each camera's detected radius must
+  /// be within max_radius_error of the ball's radius imaged at the
+  /// triangulated distance.
+  StereoStatus triangulateBall(const BallMeasurement& left, const BallMeasurement& right,
+                               StereoPoint& out) const noexcept;
+
+  /// Image radius (px) of the ball at world point `p` in camera `side`.
+  [[nodiscard]] double expectedRadiusPx(camera::Side side, const Eigen::Vector3d& p) const noexcept;
 
   /// Max of the two point-to-epipolar-line distances (px, undistorted) for
   /// distorted pixel centres.
