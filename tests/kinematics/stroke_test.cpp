@@ -188,6 +188,8 @@ TEST(JointTrajectory, ReferenceInterpolatesAndHoldsTheEnds) {
   EXPECT_DOUBLE_EQ(qd(0), 0.0);
   traj.reference(std::nan(""), q, qd);
   EXPECT_TRUE(q.allFinite());
+  traj.reference(1e300, q, qd);
+  EXPECT_DOUBLE_EQ(q(0), 3.0);
   ASSERT_TRUE(traj.push(JointVector::Zero(), JointVector::Zero()));
   EXPECT_FALSE(traj.push(JointVector::Zero(), JointVector::Zero()));
 }

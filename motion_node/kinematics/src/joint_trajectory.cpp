@@ -41,12 +41,12 @@ void JointTrajectory::reference(double t, JointVector& q, JointVector& qd) const
     qd = velocities_[0];
     return;
   }
-  const auto i = static_cast<std::size_t>(std::floor(s));
-  if (i + 1 >= size_) {
+  if (s >= static_cast<double>(size_ - 1)) {  // also +inf; checked before the cast
     q = positions_[size_ - 1];
     qd.setZero();  // the plan ends at rest
     return;
   }
+  const auto i = static_cast<std::size_t>(std::floor(s));
   const double f = s - static_cast<double>(i);
   q = (1.0 - f) * positions_[i] + f * positions_[i + 1];
   qd = velocities_[i];
