@@ -19,9 +19,7 @@ extern "C" void onSignal(int /*signal*/) {
   g_stop.store(true);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Emulated CiA 402 servo drives on a SocketCAN bus (see docs/drive_emulator.md)"};
   std::string config_path = "config/drive_emulator.yaml";
   std::string interface;
@@ -139,4 +137,17 @@ int main(int argc, char** argv) {
   }
   if (receive_errors > 0) spdlog::warn("{} receive errors", receive_errors);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Start-up errors are reported inside run(); this catches what is left
+  // (e.g. std::bad_alloc) so the process never ends on an uncaught exception.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drive_emulator: %s\n", e.what());
+    return 1;
+  }
 }

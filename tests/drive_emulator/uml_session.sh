@@ -46,7 +46,15 @@ send 080#
 send 080#
 send 080#
 send 000#8102                      # NMT reset node 2
-sleep 0.3
+# The emulator handles frames in order: once node 2's second boot-up is in
+# the log, every earlier request has been answered (a slow guest may take a
+# while).
+i=0
+while [ $i -lt 300 ] && [ "$(grep -c ' 702#00' "$log")" -lt 2 ]; do
+  sleep 0.1
+  i=$((i + 1))
+done
+sleep 0.1
 kill $emu
 wait $emu
 status=$?
