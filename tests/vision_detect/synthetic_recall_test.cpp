@@ -51,7 +51,7 @@ TEST(SyntheticSequences, RecallAtLeast995PercentAndNoFalseObservations) {
   EXPECT_GT(s.required, 300);
   EXPECT_GE(recall, 0.995);
   EXPECT_EQ(s.false_observations, 0);
-  EXPECT_LT(rms(s.errors_m), 0.005);  // the paper's figure; the bench reports ours
+  EXPECT_LT(rms(s.errors_m), 0.002);  // the goal (paper: < 5 mm); measured ~0.5 mm
 }
 
 TEST(SyntheticSequences, ClutterOnlyGivesNoObservation) {

@@ -70,14 +70,15 @@ int main(int argc, char** argv) {
         result.pairs, result.rms_px, result.left_rms_px, result.right_rms_px,
         result.epipolar_error_px, result.rig.baseline());
     const std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
     char comment[512];
     std::snprintf(comment, sizeof comment,
                   "Written by tt_calibrate_stereo on %s from %d chessboard pairs (%dx%d inner "
                   "corners, %.4f m squares).\nStereo RMS %.4f px, average epipolar error %.4f px.\n"
                   "World frame = left camera frame: run tt_register_table for the table's frame.",
-                  std::asctime(std::gmtime(&now)), result.pairs, spec.inner_corners.width,
-                  spec.inner_corners.height, spec.square_size_m, result.rms_px,
-                  result.epipolar_error_px);
+                  date, result.pairs, spec.inner_corners.width, spec.inner_corners.height,
+                  spec.square_size_m, result.rms_px, result.epipolar_error_px);
     tt::camera::saveStereoRig(result.rig, out, comment);
     std::printf("wrote %s\n", out.c_str());
   } catch (const std::exception& e) {
