@@ -11,3 +11,11 @@ if(TARGET tt_drive_sim)
   # A separate binary: tt_alloc_counter replaces the global operator new.
   tt_test(tt_servo_alloc_tests SOURCES servo_alloc_test.cpp DEPS tt_servo tt_drive_sim tt_alloc_counter)
 endif()
+# motion_node and drive_emulator on vcan0 inside user-mode Linux (skips when
+# UML is absent; needs root for the guest's modules as CI runs it).
+if(TARGET motion_node AND TARGET drive_emulator)
+  tt_test(tt_servo_vcan_tests SOURCES servo_vcan_test.cpp DEPS tt_servo tt_can LABELS integration TIMEOUT 300)
+  target_compile_definitions(tt_servo_vcan_tests PRIVATE
+    MOTION_NODE_BIN="$<TARGET_FILE:motion_node>" DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>")
+  add_dependencies(tt_servo_vcan_tests motion_node drive_emulator)
+endif()

@@ -64,7 +64,7 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
   c.lead_cycles = sv.get<int>("lead_cycles", 0, 20);
   c.tpdo_wait = fromMicros(sv.get<double>("tpdo_wait_us", 10.0, 1e6));
   if (c.tpdo_wait >= c.period) sv.fail("tpdo_wait_us", "must be shorter than the servo period");
-  c.tpdo_missing_cycles = sv.get<int>("tpdo_missing_cycles", 1, 100);
+  c.tpdo_missing_cycles = sv.get<int>("tpdo_missing_cycles", 1, 100000);
   c.following_error_limit = sv.get<double>("following_error_limit_rad", 1e-4, 3.2);
   c.drive_fault_stop = sv.getEnum("drive_fault_stop", {"quick_stop", "decelerate"}) == "quick_stop"
                            ? StopMode::quick_stop
