@@ -13,7 +13,8 @@ set(TT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=unde
 set(TT_WIRE_DIR ${PROJECT_SOURCE_DIR}/common/wire)
 add_executable(fuzz_wire_stream fuzz_wire_stream.cpp
   ${TT_WIRE_DIR}/src/framing.cpp ${TT_WIRE_DIR}/src/observation.cpp
-  ${TT_WIRE_DIR}/src/clock_sync.cpp ${TT_WIRE_DIR}/src/validation.cpp)
+  ${TT_WIRE_DIR}/src/clock_sync.cpp ${TT_WIRE_DIR}/src/validation.cpp
+  ${TT_WIRE_DIR}/src/envelope_parser.cpp)
 target_include_directories(fuzz_wire_stream PRIVATE ${TT_WIRE_DIR}/include)
 target_link_libraries(fuzz_wire_stream PRIVATE tt_proto tt_core)
 target_compile_options(fuzz_wire_stream PRIVATE ${TT_FUZZ_FLAGS})

@@ -9,6 +9,7 @@
 
 #include "tt/v1/link.pb.h"
 #include "tt/wire/clock_sync.hpp"
+#include "tt/wire/envelope_parser.hpp"
 #include "tt/wire/framing.hpp"
 #include "tt/wire/observation.hpp"
 #include "tt/wire/validation.hpp"
@@ -33,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   tt::wire::ClockOffsetEstimator estimator;
   tt::wire::Observation last{};
   bool have_last = false;
-  tt::v1::Envelope env;
+  static tt::wire::EnvelopeParser parser;
   const tt::wire::ValidationLimits limits;
 
   while (!stream.empty()) {
@@ -49,8 +50,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       if (status != tt::wire::DecodeStatus::kFrame) return 0;  // the consumer closes here
       require(payload.size() <= kMax);
-      if (!env.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) return 0;
-      const auto verdict = protocol.onMessage(env);
+      if (!parser.parse(payload)) return 0;
+      // The fast path must agree with protobuf's own parse of the Envelope.
+      tt::v1::Envelope full;
+      require(full.ParseFromArray(payload.data(), static_cast<int>(payload.size())));
+      require(full.payload_case() == parser.kind());
+      const auto& env = parser.kind() == tt::v1::Envelope::kObservation ? full : parser.envelope();
+      if (parser.kind() == tt::v1::Envelope::kObservation) {
+        require(full.observation().SerializeAsString() == parser.observation().SerializeAsString());
+      }
+      const auto verdict = protocol.onMessageKind(static_cast<int>(parser.kind()));
       if (tt::wire::closesConnection(verdict)) return 0;
       if (verdict != tt::wire::Verdict::kAccept) continue;
       if (env.has_pong()) {

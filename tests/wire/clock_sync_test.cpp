@@ -36,8 +36,11 @@ TEST(ClockSync, ImplausibleSamplesAreRejected) {
   EXPECT_FALSE(est.add({100, 0, 0, 50}));    // t4 < t1
   EXPECT_FALSE(est.add({0, 100, 50, 200}));  // t3 < t2
   EXPECT_FALSE(est.add({0, 0, 500, 100}));   // negative round trip
+  // Hostile stamps whose differences overflow int64.
+  EXPECT_FALSE(est.add({0, INT64_MIN, INT64_MAX, 10}));
+  EXPECT_FALSE(est.add({INT64_MIN, INT64_MAX, INT64_MAX, INT64_MAX}));
   EXPECT_FALSE(est.valid());
-  EXPECT_EQ(est.rejected(), 3U);
+  EXPECT_EQ(est.rejected(), 5U);
 }
 
 TEST(ClockSync, FilterPrefersSmallRoundTrips) {

@@ -33,11 +33,12 @@ void ClockOffsetEstimator::recompute() noexcept {
               return roundTripOf(window_[a]) < roundTripOf(window_[b]);
             });
   const std::size_t use = std::max<std::size_t>(1, count_ / 4);
-  // Average the deviations from the best sample's offset so the sum stays small.
-  const Nanos base = offsetOf(window_[order[0]]);
-  Nanos sum = 0;
-  for (std::size_t i = 0; i < use; ++i) sum += offsetOf(window_[order[i]]) - base;
-  offset_ = base + sum / static_cast<Nanos>(use);
+  // 128-bit sum: hostile samples may hold offsets near the int64 limits; the
+  // mean lies between them, so it fits again.
+  __extension__ using Int128 = __int128;  // GCC/Clang extension; -Wpedantic-clean
+  Int128 sum = 0;
+  for (std::size_t i = 0; i < use; ++i) sum += offsetOf(window_[order[i]]);
+  offset_ = static_cast<Nanos>(sum / static_cast<Int128>(use));
   best_rtt_ = roundTripOf(window_[order[0]]);
 }
 

@@ -92,8 +92,12 @@ Verdict checkObservation(const Observation& obs, const Observation* last, Nanos 
 }
 
 Verdict ConsumerProtocol::onMessage(const tt::v1::Envelope& envelope) noexcept {
+  return onMessageKind(static_cast<int>(envelope.payload_case()));
+}
+
+Verdict ConsumerProtocol::onMessageKind(int payload_case) noexcept {
   using P = tt::v1::Envelope::PayloadCase;
-  const P kind = envelope.payload_case();
+  const auto kind = static_cast<P>(payload_case);
   if (kind == P::PAYLOAD_NOT_SET) return Verdict::kEmptyEnvelope;
   if (phase_ == Phase::kAwaitHello) {
     if (kind == P::kHello) {
@@ -115,7 +119,7 @@ Verdict ConsumerProtocol::onMessage(const tt::v1::Envelope& envelope) noexcept {
     case P::PAYLOAD_NOT_SET:
       break;
   }
-  return Verdict::kUnexpected;
+  return Verdict::kUnexpected;  // a second hello, or a member this build does not know
 }
 
 HelloCheck checkHello(std::uint32_t schema_version, int role, std::size_t name_length,

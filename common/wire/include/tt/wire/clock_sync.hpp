@@ -28,9 +28,16 @@ constexpr Nanos offsetOf(const ClockSyncSample& s) noexcept {
 constexpr Nanos roundTripOf(const ClockSyncSample& s) noexcept {
   return (s.t4 - s.t1) - (s.t3 - s.t2);
 }
-/// A sample is usable when time did not run backwards on either side.
+/// A sample is usable when time did not run backwards on either side and no
+/// difference overflows (the answerer's stamps come from the network).
 constexpr bool plausible(const ClockSyncSample& s) noexcept {
-  return s.t4 >= s.t1 && s.t3 >= s.t2 && roundTripOf(s) >= 0;
+  Nanos out = 0, back = 0, hold = 0, total = 0, rtt = 0, sum = 0;
+  if (__builtin_sub_overflow(s.t2, s.t1, &out) || __builtin_sub_overflow(s.t3, s.t4, &back) ||
+      __builtin_sub_overflow(s.t3, s.t2, &hold) || __builtin_sub_overflow(s.t4, s.t1, &total) ||
+      __builtin_sub_overflow(total, hold, &rtt) || __builtin_add_overflow(out, back, &sum)) {
+    return false;
+  }
+  return total >= 0 && hold >= 0 && rtt >= 0;
 }
 
 /// Converts a time of the answerer's clock into the pinger's: local = remote -

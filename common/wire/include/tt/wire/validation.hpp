@@ -58,6 +58,8 @@ class ConsumerProtocol {
   /// "handle it". A Hello moves to kHelloReceived (version/role are checked by
   /// checkHello).
   Verdict onMessage(const tt::v1::Envelope& envelope) noexcept;
+  /// The same by message type (tt::v1::Envelope::PayloadCase as int).
+  Verdict onMessageKind(int payload_case) noexcept;
   [[nodiscard]] Phase phase() const noexcept { return phase_; }
 
  private:
