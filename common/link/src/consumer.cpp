@@ -23,6 +23,7 @@
 #include "tt/core/log.hpp"
 #include "tt/v1/link.pb.h"
 #include "tt/wire/clock_sync.hpp"
+#include "tt/wire/envelope_parser.hpp"
 
 namespace tt::link {
 
@@ -74,7 +75,7 @@ struct Consumer::Impl {
     std::vector<std::uint8_t> read_buffer;
     std::vector<std::uint8_t> scratch;
     detail::FrameSender sender;
-    tt::v1::Envelope incoming;
+    wire::EnvelopeParser parser;  // observations parse without allocating
     tt::v1::Envelope outgoing;
     wire::ConsumerProtocol protocol;
     wire::ClockOffsetEstimator estimator;
@@ -199,17 +200,17 @@ struct Consumer::Impl {
   }
 
   void handleFrame(Session& s, std::span<const std::uint8_t> payload, Nanos received) {
-    if (!s.incoming.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+    if (!s.parser.parse(payload)) {
       violation(s, wire::Verdict::kUnparseable);
       return;
     }
-    const auto verdict = s.protocol.onMessage(s.incoming);
+    const auto verdict = s.protocol.onMessageKind(static_cast<int>(s.parser.kind()));
     if (verdict != wire::Verdict::kAccept) {
       violation(s, verdict);
       return;
     }
     using P = tt::v1::Envelope::PayloadCase;
-    switch (s.incoming.payload_case()) {
+    switch (s.parser.kind()) {
       case P::kHello:
         onHello(s);
         return;
@@ -217,7 +218,7 @@ struct Consumer::Impl {
         onObservation(s, received);
         return;
       case P::kPing: {
-        const auto ping = s.incoming.ping();
+        const auto ping = s.parser.envelope().ping();
         auto* pong = s.outgoing.mutable_pong();
         pong->set_id(ping.id());
         pong->set_t1_ns(ping.t1_ns());
@@ -233,7 +234,7 @@ struct Consumer::Impl {
         ++heartbeats_received;
         return;
       case P::kError:
-        close(s, "producer said: " + s.incoming.error().message(), nullptr);
+        close(s, "producer said: " + s.parser.envelope().error().message(), nullptr);
         return;
       default:
         return;  // strike plans etc.: nothing to do here yet
@@ -250,7 +251,7 @@ struct Consumer::Impl {
   }
 
   void onHello(Session& s) {
-    const auto& h = s.incoming.hello();
+    const auto& h = s.parser.envelope().hello();
     const auto check =
         wire::checkHello(h.schema_version(), h.role(), h.node_name().size(), tt::v1::ROLE_PRODUCER);
     if (check != wire::HelloCheck::kOk) {
@@ -285,7 +286,7 @@ struct Consumer::Impl {
   }
 
   void onPong(Session& s, Nanos t4) {
-    const auto& pong = s.incoming.pong();
+    const auto& pong = s.parser.envelope().pong();
     // Only pongs to our own recent pings count; others are ignored, not trusted.
     if (pong.id() == 0 || pong.id() >= s.next_ping_id || s.next_ping_id - pong.id() > kPingSlots ||
         s.ping_t1[pong.id() % kPingSlots] != pong.t1_ns()) {
@@ -315,7 +316,7 @@ struct Consumer::Impl {
       return;
     }
     wire::Observation obs;
-    if (!wire::fromProto(s.incoming.observation(), obs)) {
+    if (!wire::fromProto(s.parser.observation(), obs)) {
       drop(s, wire::Verdict::kTooManyCentres);
       return;
     }

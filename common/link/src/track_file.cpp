@@ -25,7 +25,9 @@ std::vector<std::uint8_t> slurp(const std::string& path) {
 }  // namespace
 
 TrackRecorder::TrackRecorder(const std::string& path, const std::string& recorded_by)
-    : path_(path), frame_(kMaxEntryBytes + wire::kMaxLengthPrefixBytes) {
+    : path_(path),
+      frame_(kMaxEntryBytes + wire::kMaxLengthPrefixBytes),
+      entry_(std::make_unique<tt::v1::TrackEntry>()) {
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error("track file '" + path + "': cannot create: " + std::strerror(errno));
@@ -45,13 +47,14 @@ TrackRecorder::~TrackRecorder() {
 }
 
 bool TrackRecorder::write(const DeliveredObservation& item) {
-  tt::v1::TrackEntry entry;
+  tt::v1::TrackEntry& entry = *entry_;
   wire::Observation as_sent = item.observation;
   as_sent.capture_time = item.sender_capture_time;
   wire::toProto(as_sent, *entry.mutable_observation());
   entry.set_capture_time_motion_ns(item.observation.capture_time);
   entry.set_receive_time_ns(item.receive_time);
-  entry.set_producer(std::string(item.producerName()));
+  const auto name = item.producerName();
+  entry.set_producer(name.data(), name.size());
   const std::size_t n = wire::encodeFrame(entry, frame_.data(), frame_.size(), kMaxEntryBytes);
   if (n == 0 || std::fwrite(frame_.data(), 1, n, file_) != n) {
     ++errors_;

@@ -4,12 +4,17 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "tt/core/time.hpp"
 #include "tt/link/delivered.hpp"
 #include "tt/wire/observation.hpp"
+
+namespace tt::v1 {
+class TrackEntry;
+}
 
 namespace tt::link {
 
@@ -42,6 +47,7 @@ class TrackRecorder {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<std::uint8_t> frame_;
+  std::unique_ptr<tt::v1::TrackEntry> entry_;  // reused: steady-state writes do not allocate
   std::uint64_t written_ = 0;
   std::uint64_t errors_ = 0;
 };
