@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
       "(n={})\n",
       accuracy.pair_roi_ms.p50, accuracy.pair_roi_ms.count, accuracy.pair_full_ms.p50,
       accuracy.pair_full_ms.count);
+  fmt::print("real-time run: triggers lost to overrun {}\n", realtime.source_overruns);
   fmt::print("pairs {} unpaired {} late {}; published {} dropped {}\n", realtime.pairing.pairs,
              realtime.pairing.unpaired[0] + realtime.pairing.unpaired[1],
              realtime.pairing.late[0] + realtime.pairing.late[1], realtime.published,

@@ -53,6 +53,27 @@ capture::ReadStatus SyntheticStereoSource::read(capture::Frame& out) noexcept {
       if (next_trigger_ == 0 && realtime_) {
         clock_start_ = monotonicNow();
       }
+      if (realtime_ && next_trigger_ > 0) {
+        // A real camera does not wait for a slow reader: its driver queue
+        // (kDriverBuffers frames) overflows and the oldest frames are lost.
+        const double period = 1.0 / settings_.fps;
+        const double elapsed = toSeconds(monotonicNow() - clock_start_) - settings_.exposure_s;
+        const auto newest = static_cast<std::uint64_t>(std::max(0.0, std::floor(elapsed / period)));
+        while (next_trigger_ + kDriverBuffers <= newest && next_trigger_ < frame_count_) {
+          FrameTruth lost;
+          lost.frame_id = next_trigger_;
+          lost.session_time_s =
+              static_cast<double>(next_trigger_) * period + 0.5 * settings_.exposure_s;
+          lost.capture_time = clock_start_ + fromSeconds(lost.session_time_s);
+          lost.delivered = {false, false};
+          truth_.push_back(lost);
+          ++next_trigger_;
+          ++overruns_;
+        }
+        if (next_trigger_ >= frame_count_) {
+          return capture::ReadStatus::kEndOfStream;
+        }
+      }
       FrameTruth truth;
       truth.frame_id = next_trigger_;
       const double start = static_cast<double>(next_trigger_) / settings_.fps;

@@ -151,6 +151,7 @@ RunReport runVision(const AppOptions& options) {
     producer->stop();
   }
   report.pairing = assembler.stats();
+  report.source_overruns = bundle.overruns ? bundle.overruns() : 0;
   report.counts = pipeline.counts();
   report.pair_ms = Distribution::of(pair_ms);
   report.pair_roi_ms = Distribution::of(roi_ms);
@@ -178,6 +179,9 @@ void printReport(const RunReport& r, std::ostream& out) {
   const auto& p = r.pairing;
   fmt::print(out, "  frames in {}, pairs {}, unpaired left {} right {}, late left {} right {}\n",
              p.frames_in, p.pairs, p.unpaired[0], p.unpaired[1], p.late[0], p.late[1]);
+  if (r.source_overruns > 0) {
+    fmt::print(out, "  triggers lost to overrun (fell behind real time): {}\n", r.source_overruns);
+  }
   const auto& c = r.counts;
   fmt::print(out,
              "  searches: roi {} full-frame {}; detected left {} right {} both {}; "

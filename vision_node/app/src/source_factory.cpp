@@ -113,6 +113,7 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
     return score(raw->truth(), observed);
   };
   bundle.render_time_total = [raw]() { return raw->renderTime(); };
+  bundle.overruns = [raw]() { return raw->overruns(); };
   if (!options.record_to.empty()) {
     const std::string path = options.record_to + "/truth.csv";
     bundle.finish = [raw, path]() { synthetic_stereo::writeTruthCsv(path, raw->truth()); };
@@ -120,6 +121,7 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   bundle.source = std::move(source);
   return bundle;
 #else
+  (void)rig;
   throw capture::SourceError(
       "this build has no synthetic source (sim/ not built); use --source recorded or live");
 #endif

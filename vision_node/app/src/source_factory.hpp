@@ -24,6 +24,8 @@ struct SourceBundle {
   std::function<std::optional<Accuracy>(const std::vector<ObservedFrame>&)> evaluate;
   /// Render time of the last pair's two images (synthetic only), ns.
   std::function<Nanos()> render_time_total;
+  /// Triggers the source lost because the reader fell behind (synthetic, real time).
+  std::function<std::uint64_t()> overruns;
   /// Called once at the end (e.g. to save the truth next to a recording).
   std::function<void()> finish;
 };

@@ -44,6 +44,10 @@ class SyntheticStereoSource final : public capture::FrameSource {
   [[nodiscard]] std::uint64_t triggers() const noexcept { return next_trigger_; }
   [[nodiscard]] std::uint64_t frameCount() const noexcept { return frame_count_; }
   [[nodiscard]] StereoRenderer& renderer() noexcept { return *renderer_; }
+  /// Real time only: triggers lost because the reader fell more than
+  /// kDriverBuffers frames behind (both images lost, truth kept).
+  [[nodiscard]] std::uint64_t overruns() const noexcept { return overruns_; }
+  static constexpr std::uint64_t kDriverBuffers = 2;
 
  private:
   [[nodiscard]] const ScheduledPath* pathAt(double t) const noexcept;
@@ -58,6 +62,7 @@ class SyntheticStereoSource final : public capture::FrameSource {
   int next_side_ = 0;  // 0 left, 1 right, of trigger next_trigger_ - 1
   std::vector<FrameTruth> truth_;
   Nanos render_time_ = 0;
+  std::uint64_t overruns_ = 0;
   std::mt19937_64 rng_;
   std::string error_;
 };

@@ -66,8 +66,9 @@ struct RunReport {
   Distribution pair_roi_ms;   ///< pairs where both images had a prediction
   Distribution pair_full_ms;  ///< pairs searched whole (acquisition)
   Distribution triangulate_us;
-  Distribution render_pair_ms;  ///< synthetic source only
-  Distribution latency_ms;      ///< capture time -> publish() returned
+  Distribution render_pair_ms;        ///< synthetic source only
+  Distribution latency_ms;            ///< capture time -> publish() returned
+  std::uint64_t source_overruns = 0;  ///< triggers lost: the job fell behind real time
   std::uint64_t published = 0;
   std::uint64_t publish_dropped = 0;
   std::optional<Accuracy> accuracy;
