@@ -109,7 +109,8 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
      << fmt::format(
             "plot '{0}_truth.dat' u 2:4 w l lw 2 t 'ball truth', '{0}_return.dat' u 2:4 w l lw 2 t "
             "'returned ball', "
-            "'{0}_racket.dat' u 2:4 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index 0 u 1:3 w p "
+            "'{0}_racket.dat' u 2:4 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index "
+            "0 u 1:3 w p "
             "pt 7 ps 1.5 t "
             "'contact'\n",
             base)
@@ -124,7 +125,8 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
      << fmt::format(
             "plot '{0}_truth.dat' u 2:3 w l lw 2 t 'ball truth', '{0}_return.dat' u 2:3 w l lw 2 t "
             "'returned ball', "
-            "'{0}_racket.dat' u 2:3 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index 0 u 1:2 w p "
+            "'{0}_racket.dat' u 2:3 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index "
+            "0 u 1:2 w p "
             "pt 7 ps 1.5 t "
             "'contact', '{0}_marks.dat' index 1 u 1:2 w p pt 6 ps 2 t 'target'\n",
             base)
