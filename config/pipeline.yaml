@@ -1,0 +1,22 @@
+# The motion_node ball-to-stroke pipeline (motion_node/pipeline, docs/pipeline.md).
+pipeline:
+  # No re-planning closer than this to the predicted strike (s): the last
+  # plan is executed as is (the arm cannot absorb a late change of its goal).
+  commit_time_s: 0.12
+  # The stroke starts this long before the strike (s); until then the arm
+  # waits at the ready posture and every re-plan starts from rest there.
+  # Longer approaches need a backswing the joint limits cut (docs/pipeline.md).
+  approach_time_s: 0.2
+  # Less time than this before the strike (s): the ball is not played.
+  min_stroke_time_s: 0.1
+  # Landing point (x, y) on the opponent's half, world frame (m).
+  target: [-0.8, 0.0]
+  # push_block | chop | loop | drive | smash (config/strokes.yaml).
+  pattern: drive
+  # Stroke points beyond this fraction of the arm's reach from the shoulder
+  # are refused before IK ("not reachable").
+  reach_fraction: 0.95
+  # Largest 1-sigma of the predicted stroke point (m) worth planning on.
+  max_prediction_sigma_m: 0.05
+  # Samples per planned trajectory (3 ms each: approach, follow-through, return).
+  trajectory_capacity: 1024

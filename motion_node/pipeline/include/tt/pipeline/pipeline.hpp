@@ -1,0 +1,132 @@
+// The ball-to-stroke pipeline (paper section 4): every observation goes
+// through the estimator; while the predicted strike is farther away than the
+// commit time, each new stroke-point prediction is re-planned (return plan ->
+// stroke trajectory + IK) and handed to the servo through the mailbox. Then
+// the arm is committed, strikes, follows through and returns to ready.
+//
+// States: idle -> tracking (a ball coming to the robot) -> striking
+// (committed) -> recovering (follow-through and return) -> idle; fault on a
+// servo stop until clearFault(). A ball it cannot play leaves the arm at (or
+// sends it back to) the ready posture, and the reason is counted.
+// Transitions are logged; observations never are. onObservation() and poll()
+// run on the run-loop thread, never on the servo thread.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "tt/ball/config.hpp"
+#include "tt/core/time.hpp"
+#include "tt/estimation/ball_estimator.hpp"
+#include "tt/kinematics/arm_model.hpp"
+#include "tt/kinematics/stroke.hpp"
+#include "tt/pipeline/pipeline_config.hpp"
+#include "tt/pipeline/trajectory_mailbox.hpp"
+#include "tt/servo/cycle_stats.hpp"
+#include "tt/strike/return_planner.hpp"
+
+namespace tt::pipeline {
+
+enum class State { idle, tracking, striking, recovering, fault };
+enum class SkipReason { none, no_stroke_point, not_reachable, plan_failed, limits };
+
+[[nodiscard]] std::string_view toString(State s) noexcept;
+[[nodiscard]] std::string_view toString(SkipReason r) noexcept;
+
+struct PipelineCounters {
+  std::uint64_t observations = 0;
+  std::uint64_t tracked = 0;    ///< balls that came toward the robot
+  std::uint64_t reachable = 0;  ///< of which at least one plan succeeded
+  std::uint64_t struck = 0;     ///< strikes executed (committed plan reached T)
+  std::uint64_t no_stroke_point = 0;
+  std::uint64_t not_reachable = 0;
+  std::uint64_t plan_failed = 0;
+  std::uint64_t limits = 0;
+  std::uint64_t plans = 0;  ///< plans handed to the servo (re-plans included)
+  std::uint64_t faults = 0;
+};
+
+/// Latency per stage (ns), rings of the latest samples.
+struct PipelineLatency {
+  explicit PipelineLatency(std::size_t n = 4096)
+      : estimate(n), plan(n), publish_to_bus(n), observation_to_bus(n) {}
+  servo::SampleRing estimate;            ///< observation in -> estimate updated
+  servo::SampleRing plan;                ///< estimate -> plan published
+  servo::SampleRing publish_to_bus;      ///< published -> first servo cycle using it
+  servo::SampleRing observation_to_bus;  ///< observation in -> new reference on the bus
+};
+
+struct PipelineModels {
+  ball::BallConfig ball;
+  strike::StrokeSettings strokes;
+  kinematics::StrokeSettings stroke_kinematics;
+};
+
+class Pipeline {
+ public:
+  /// `model` and `mailbox`, `source` and `clock` must outlive the pipeline.
+  Pipeline(const PipelineConfig& config, const PipelineModels& models,
+           const kinematics::ArmModel& model, TrajectoryMailbox& mailbox,
+           const PlanReferenceSource& source, const Clock& clock);
+
+  /// One observation (capture time in the motion clock). Never allocates or throws.
+  void onObservation(const estimation::Observation& obs) noexcept;
+  /// Time-driven transitions and the bus-latency metric.
+  void poll(Nanos now) noexcept;
+  /// The servo stopped (drive fault, lost link, ...): no more plans.
+  void onServoFault() noexcept;
+  /// Back to idle after a fault (the servo was restarted).
+  void clearFault() noexcept;
+
+  [[nodiscard]] State state() const noexcept { return state_; }
+  [[nodiscard]] SkipReason lastSkip() const noexcept { return last_skip_; }
+  [[nodiscard]] const PipelineCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const PipelineLatency& latency() const noexcept { return latency_; }
+  [[nodiscard]] const strike::StrikePlan& lastStrike() const noexcept { return strike_; }
+  /// Motion clock time of the current plan's strike (0 if none).
+  [[nodiscard]] Nanos plannedStrikeTime() const noexcept { return plan_strike_; }
+  [[nodiscard]] const estimation::BallEstimator& estimator() const noexcept { return estimator_; }
+  /// The latest stroke planning result and its diagnostics (why limits failed a plan).
+  [[nodiscard]] kinematics::Result lastStrokeResult() const noexcept { return stroke_result_; }
+  [[nodiscard]] const kinematics::StrokeDiagnostics& lastStrokeDiagnostics() const noexcept {
+    return workspace_.diagnostics;
+  }
+
+ private:
+  void transition(State next) noexcept;
+  void plan(const estimation::Observation& obs, Nanos entered, Nanos estimated) noexcept;
+  void skip(SkipReason reason) noexcept;
+  void endTrack() noexcept;
+  void holdReady(Nanos now) noexcept;
+
+  PipelineConfig config_;
+  const kinematics::ArmModel& model_;
+  kinematics::StrokeSettings stroke_settings_;
+  estimation::BallEstimator estimator_;
+  strike::ReturnPlanner planner_;
+  kinematics::StrokeWorkspace workspace_;
+  TrajectoryMailbox& mailbox_;
+  const PlanReferenceSource& source_;
+  const Clock& clock_;
+
+  State state_ = State::idle;
+  SkipReason last_skip_ = SkipReason::none;
+  PipelineCounters counters_;
+  PipelineLatency latency_;
+  strike::StrikePlan strike_{};
+  kinematics::Result stroke_result_ = kinematics::Result::Ok;
+  Nanos track_epoch_ = -1;
+  bool track_counted_ = false;
+  bool track_reachable_ = false;
+  bool have_plan_ = false;  // a stroke plan (not "hold ready") is with the servo
+  Nanos plan_start_ = 0;
+  Nanos plan_strike_ = 0;
+  Nanos plan_end_ = 0;
+  Nanos last_observation_ = 0;
+  std::uint64_t next_id_ = 1;
+  std::uint64_t pending_id_ = 0;  // published, not yet seen on the bus
+  Nanos pending_published_ = 0;
+  Nanos pending_entered_ = 0;
+};
+
+}  // namespace tt::pipeline

@@ -1,0 +1,191 @@
+// The pipeline without the servo: config errors, the state machine over a
+// serve, re-planning until the commit time, and balls it cannot play.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "pipeline_fixture.hpp"
+#include "tt/core/config.hpp"
+#include "tt/kinematics/forward_kinematics.hpp"
+
+namespace tt::pipeline {
+namespace {
+
+using testing::arm;
+using testing::configPath;
+
+constexpr Nanos kPeriod = 3 * kNanosPerMilli;
+constexpr Nanos kLead = 3 * kPeriod;
+
+/// The pipeline, its mailbox and the reference source driven like the servo
+/// does: one sample per 3 ms cycle, observations delivered as their capture
+/// time passes.
+struct Harness {
+  explicit Harness(const PipelineConfig& config, const PipelineModels& models = testing::models())
+      : mailbox(static_cast<std::size_t>(config.trajectory_capacity)),
+        source(mailbox, clock, arm().ready(), kLead),
+        pipeline(config, models, arm(), mailbox, source, clock) {
+    source.begin({});
+    begin = clock.now();
+  }
+
+  struct Trace {
+    std::vector<State> states;   // distinct states in order
+    std::vector<Nanos> plan_at;  // when each new plan was published, minus the strike
+    std::vector<servo::JointVector> references;
+  };
+
+  /// Plays serve `s` starting 0.2 s from now; runs `extra_s` beyond the serve.
+  Trace run(const testing::Serve& s, std::uint64_t seed, double extra_s = 1.5) {
+    Trace trace;
+    trace.states.push_back(pipeline.state());
+    const auto obs = testing::observe(s, seed);
+    const Nanos t0 = clock.now() + 200 * kNanosPerMilli - fromSeconds(s.initial.t);
+    const Nanos end = t0 + fromSeconds(s.at_plane.t) + fromSeconds(extra_s);
+    std::size_t next = 0;
+    std::uint64_t plans = 0;
+    while (clock.now() < end) {
+      clock.advance(kPeriod);
+      servo::JointVector q{};
+      (void)source.sample(clock.now() - begin + kLead, q);
+      trace.references.push_back(q);
+      while (next < obs.size() && t0 + obs[next].obs.stamp <= clock.now()) {
+        estimation::Observation o = obs[next++].obs;
+        o.stamp += t0;
+        pipeline.onObservation(o);
+      }
+      pipeline.poll(clock.now());
+      if (pipeline.counters().plans != plans) {
+        plans = pipeline.counters().plans;
+        trace.plan_at.push_back(clock.now() - pipeline.plannedStrikeTime());
+      }
+      if (pipeline.state() != trace.states.back()) trace.states.push_back(pipeline.state());
+    }
+    return trace;
+  }
+
+  ManualClock clock{100 * kNanosPerSecond};
+  TrajectoryMailbox mailbox;
+  PlanReferenceSource source;
+  Pipeline pipeline;
+  Nanos begin = 0;
+};
+
+PipelineConfig defaults() {
+  return loadPipelineConfig(configPath("pipeline.yaml"));
+}
+
+/// The shipped stroke tolerances (0.5 mm, 0.02 m/s at T) refuse every stroke
+/// the return planner asks for from the ready posture (the arm's limits keep
+/// the racket 2-25 cm and 1-4 m/s off; see docs/pipeline.md). To exercise
+/// the striking path these tests accept such approximate plans.
+PipelineModels lenientModels() {
+  PipelineModels m = testing::models();
+  m.stroke_kinematics.position_tolerance = 0.3;
+  m.stroke_kinematics.orientation_tolerance = 3.2;
+  m.stroke_kinematics.velocity_tolerance = 10.0;
+  m.stroke_kinematics.angular_velocity_tolerance = 1e3;
+  return m;
+}
+
+TEST(PipelineConfig, LoadsTheShippedFileAndNamesBadValues) {
+  const PipelineConfig c = defaults();
+  EXPECT_GT(c.commit_time_s, 0.0);
+  EXPECT_LT(c.target.x(), 0.0);
+  const std::string path = std::string(TT_BINARY_DIR) + "/pipeline_bad.yaml";
+  const auto expectError = [&](const std::string& yaml, const std::string& needle) {
+    std::ofstream(path) << yaml;
+    try {
+      (void)loadPipelineConfig(path);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("pipeline_bad.yaml"), std::string::npos) << e.what();
+    }
+  };
+  const std::string good =
+      "pipeline:\n  commit_time_s: 0.12\n  approach_time_s: 0.2\n  min_stroke_time_s: 0.1\n"
+      "  reach_fraction: 0.95\n  max_prediction_sigma_m: 0.05\n  trajectory_capacity: 1024\n";
+  expectError(good + "  target: [0.8, 0.0]\n  pattern: drive\n", "target");
+  expectError(good + "  target: [-0.8, 0.0]\n  pattern: lob\n", "pattern");
+  expectError(good + "  target: [-0.8, 0.0]\n  pattern: drive\n  speed: 3\n", "speed");
+}
+
+TEST(Pipeline, ShippedToleranceRefusesTheStrokeForLimitsAndStaysAtReady) {
+  Harness h(defaults());
+  const auto serve = testing::makeForehandServe(testing::models().ball, 3);
+  const auto trace = h.run(serve, 11);
+  const std::vector<State> want{State::idle, State::tracking, State::idle};
+  EXPECT_EQ(trace.states, want);
+  EXPECT_EQ(h.pipeline.counters().tracked, 1U);
+  EXPECT_EQ(h.pipeline.counters().limits, 1U);
+  EXPECT_EQ(h.pipeline.counters().plans, 0U);
+  EXPECT_EQ(h.pipeline.lastStrokeResult(), kinematics::Result::TargetNotReachedInTime);
+  for (const auto& q : trace.references)
+    for (int i = 0; i < 7; ++i) ASSERT_EQ(q[static_cast<std::size_t>(i)], arm().ready()[i]);
+}
+
+TEST(Pipeline, ServeGoesIdleTrackingStrikingRecoveringIdle) {
+  Harness h(defaults(), lenientModels());
+  const auto serve = testing::makeForehandServe(testing::models().ball, 3);
+  const auto trace = h.run(serve, 11);
+  const std::vector<State> want{State::idle, State::tracking, State::striking, State::recovering,
+                                State::idle};
+  const auto& d = h.pipeline.lastStrokeDiagnostics();
+  EXPECT_EQ(trace.states, want) << kinematics::toString(h.pipeline.lastStrokeResult()) << ": "
+                                << d.position_error << " m, " << d.velocity_error << " m/s";
+  EXPECT_EQ(h.pipeline.counters().tracked, 1U);
+  EXPECT_EQ(h.pipeline.counters().reachable, 1U);
+  EXPECT_EQ(h.pipeline.counters().struck, 1U);
+  // After the return the servo is sent the ready posture again.
+  const servo::JointVector& last = trace.references.back();
+  for (int i = 0; i < 7; ++i)
+    EXPECT_NEAR(last[static_cast<std::size_t>(i)], arm().ready()[i], 1e-6);
+}
+
+TEST(Pipeline, ReplansOnNewObservationsUntilTheCommitTime) {
+  const PipelineConfig c = defaults();
+  Harness h(c, lenientModels());
+  const auto serve = testing::makeForehandServe(testing::models().ball, 5);
+  const auto trace = h.run(serve, 13);
+  // Several plans (one per accepted observation that kept the ball playable),
+  // the last one published no later than the commit time before the strike.
+  ASSERT_GE(trace.plan_at.size(), 5U);
+  for (const Nanos at : trace.plan_at) EXPECT_LE(at, -fromSeconds(c.commit_time_s) + kPeriod);
+  // The planned strike converges on the truth: the last plan's ball is where
+  // the ball really crosses the plane.
+  EXPECT_LT((h.pipeline.lastStrike().racket_position - serve.at_plane.position).norm(), 0.05);
+}
+
+TEST(Pipeline, UnreachableBallLeavesTheArmAtReadyAndSaysWhy) {
+  PipelineConfig c = defaults();
+  c.reach_fraction = 0.1;  // nothing on the stroke plane is inside 10 % of the reach
+  Harness h(c);
+  const auto serve = testing::makeForehandServe(testing::models().ball, 3);
+  const auto trace = h.run(serve, 11);
+  EXPECT_EQ(h.pipeline.counters().tracked, 1U);
+  EXPECT_EQ(h.pipeline.counters().reachable, 0U);
+  EXPECT_EQ(h.pipeline.counters().struck, 0U);
+  EXPECT_EQ(h.pipeline.counters().not_reachable, 1U);
+  EXPECT_EQ(h.pipeline.counters().plans, 0U);
+  EXPECT_EQ(h.pipeline.state(), State::idle);
+  for (const auto& q : trace.references)
+    for (int i = 0; i < 7; ++i) ASSERT_EQ(q[static_cast<std::size_t>(i)], arm().ready()[i]);
+}
+
+TEST(Pipeline, ServoFaultStopsPlanningUntilCleared) {
+  Harness h(defaults(), lenientModels());
+  h.pipeline.onServoFault();
+  EXPECT_EQ(h.pipeline.state(), State::fault);
+  const auto serve = testing::makeForehandServe(testing::models().ball, 3);
+  (void)h.run(serve, 11);
+  EXPECT_EQ(h.pipeline.counters().plans, 0U);
+  EXPECT_EQ(h.pipeline.state(), State::fault);
+  h.pipeline.clearFault();
+  EXPECT_EQ(h.pipeline.state(), State::idle);
+  (void)h.run(serve, 12);
+  EXPECT_EQ(h.pipeline.counters().struck, 1U);
+}
+
+}  // namespace
+}  // namespace tt::pipeline
