@@ -30,7 +30,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 if [ -d tests/fuzz ] && [ -f tests/fuzz/CMakeLists.txt ]; then
   stage "fuzzers"
-  scripts/build.sh fuzz
+  scripts/build.sh fuzz tt_fuzzers
   scripts/run_fuzzers.sh build/fuzz "${TT_FUZZ_SECONDS:-60}"
 fi
 

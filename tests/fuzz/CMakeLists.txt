@@ -20,3 +20,6 @@ target_link_libraries(fuzz_wire_stream PRIVATE tt_proto tt_core)
 target_compile_options(fuzz_wire_stream PRIVATE ${TT_FUZZ_FLAGS})
 target_link_options(fuzz_wire_stream PRIVATE ${TT_FUZZ_FLAGS})
 tt_apply_flags(fuzz_wire_stream)
+
+# scripts/test.sh builds just this, not the whole tree, in the fuzz flavour.
+add_custom_target(tt_fuzzers DEPENDS fuzz_wire_stream)
