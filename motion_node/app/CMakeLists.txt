@@ -7,4 +7,7 @@ tt_library(tt_motion_app
 tt_library(tt_motion_servo SOURCES src/servo_component.cpp DEPS tt_motion_app tt_servo spdlog::spdlog
   PRIVATE_DEPS tt_drive_sim)
 target_compile_definitions(tt_motion_servo PRIVATE TT_WITH_DRIVE_SIM)
-tt_executable(motion_node SOURCES main.cpp DEPS tt_motion_app tt_motion_servo)
+# The ball pipeline as a component (issue 7, --pipeline).
+tt_library(tt_motion_pipeline SOURCES src/pipeline_component.cpp
+  DEPS tt_motion_app tt_pipeline fmt::fmt)
+tt_executable(motion_node SOURCES main.cpp DEPS tt_motion_app tt_motion_servo tt_motion_pipeline)

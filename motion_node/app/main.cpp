@@ -9,6 +9,7 @@
 #include "tt/core/log.hpp"
 #include "tt/motion_app/motion_node.hpp"
 #include "tt/motion_app/options.hpp"
+#include "tt/motion_app/pipeline_component.hpp"
 #include "tt/motion_app/servo_component.hpp"
 
 namespace {
@@ -29,10 +30,16 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     tt::MonotonicClock clock;
     tt::motion_app::MotionNode node(settings, clock, std::cout);
+    tt::servo::ReferenceSource* references = nullptr;
+    if (cli.pipeline) {
+      auto pipeline = tt::motion_app::makePipelineComponent(cli.config_dir, clock);
+      references = &pipeline->referenceSource();
+      node.addComponent(std::move(pipeline));
+    }
     if (cli.servo)
-      node.addComponent(
-          tt::motion_app::makeServoComponent({cli.config_dir, cli.can_bus, cli.can_interface,
-                                              cli.servo_test_trajectory, cli.candump_log}));
+      node.addComponent(tt::motion_app::makeServoComponent(
+          {cli.config_dir, cli.can_bus, cli.can_interface, cli.servo_test_trajectory,
+           cli.candump_log, references}));
     node.run(g_stop);
   } catch (const tt::config::ConfigError& e) {
     std::cerr << "motion_node: configuration error: " << e.what() << "\n";

@@ -6,3 +6,11 @@ if(TARGET tt_drive_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_test.c
   tt_test(tt_pipeline_closed_loop_tests SOURCES closed_loop_test.cpp
     DEPS tt_pipeline tt_drive_sim LABELS unit TIMEOUT 300)
 endif()
+# The real motion_node binary with --pipeline.
+if(TARGET motion_node)
+  tt_test(tt_motion_node_pipeline_tests SOURCES motion_node_pipeline_test.cpp
+    LABELS integration TIMEOUT 60)
+  target_compile_definitions(tt_motion_node_pipeline_tests PRIVATE
+    MOTION_NODE_BIN="$<TARGET_FILE:motion_node>")
+  add_dependencies(tt_motion_node_pipeline_tests motion_node)
+endif()

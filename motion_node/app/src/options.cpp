@@ -25,6 +25,10 @@ std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   app.add_option("--log-level", out.log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
+  app.add_flag(
+      "--pipeline", out.pipeline,
+      "play the ball: estimator, return planning, strokes to the servo (config/pipeline.yaml; "
+      "implies --servo)");
   app.add_flag("--servo", out.servo, "run the 3 ms servo loop over CAN (config/can.yaml)");
   app.add_option("--can-bus", out.can_bus, "sim or socketcan (overrides can.yaml; implies --servo)")
       ->check(CLI::IsMember({"sim", "socketcan"}));
@@ -35,7 +39,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   app.add_option("--candump-log", out.candump_log, "sim bus: write every CAN frame to FILE");
   try {
     app.parse(argc, argv);
-    out.servo = out.servo || !out.can_bus.empty() || !out.can_interface.empty() ||
+    out.servo = out.servo || out.pipeline || !out.can_bus.empty() || !out.can_interface.empty() ||
                 out.servo_test_trajectory;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

@@ -30,7 +30,9 @@ class ServoComponent final : public Component {
     }
     if (!o.interface.empty()) config_.interface = o.interface;
     if (!o.candump_log.empty()) config_.candump_log = o.candump_log;
-    if (o.test_trajectory) {
+    if (o.source != nullptr) {
+      external_ = o.source;
+    } else if (o.test_trajectory) {
       source_ = std::make_unique<servo::JointTrajectoryStreamer>(
           servo::JointTrajectoryStreamer::testTrajectory(config_));
     } else {  // hold where the arm is until the motion pipeline feeds references
@@ -52,7 +54,8 @@ class ServoComponent final : public Component {
     } else {
       bus = startSimBus();
     }
-    loop_ = std::make_unique<servo::ServoLoop>(config_, *bus, *source_);
+    loop_ = std::make_unique<servo::ServoLoop>(config_, *bus,
+                                               external_ != nullptr ? *external_ : *source_);
     const servo::StartupResult r = loop_->configure();
     if (!r.ok) {
       stopDrives();
@@ -150,6 +153,7 @@ class ServoComponent final : public Component {
   ServoOptions options_;
   servo::ServoConfig config_;
   std::unique_ptr<servo::ReferenceSource> source_;
+  servo::ReferenceSource* external_ = nullptr;
   std::unique_ptr<can::SocketCanBus> socket_;
   std::unique_ptr<can::SimBus> sim_;
   std::unique_ptr<can::SimBusEndpoint> master_ep_;

@@ -19,6 +19,7 @@ struct CommandLine {
   std::string log_level = "info";
   // Servo loop over CAN (config/can.yaml; docs/can.md).
   bool servo = false;         ///< run the servo component
+  bool pipeline = false;      ///< run the ball pipeline feeding the servo (implies servo)
   std::string can_bus;        ///< sim | socketcan; empty: from can.yaml
   std::string can_interface;  ///< empty: from can.yaml
   bool servo_test_trajectory = false;

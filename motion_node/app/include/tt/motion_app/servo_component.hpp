@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tt/motion_app/component.hpp"
+#include "tt/servo/reference_source.hpp"
 
 namespace tt::motion_app {
 
@@ -18,6 +19,9 @@ struct ServoOptions {
   std::string interface;         ///< empty: from can.yaml
   bool test_trajectory = false;  ///< stream can.yaml's test trajectory; else hold
   std::string candump_log;       ///< sim bus: log every frame here (empty: can.yaml's)
+  /// References from outside (the ball pipeline; must outlive the component);
+  /// nullptr: hold, or the test trajectory.
+  servo::ReferenceSource* source = nullptr;
 };
 
 /// Throws tt::config::ConfigError for bad configuration (at construction).
