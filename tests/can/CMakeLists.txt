@@ -19,3 +19,7 @@ if(TARGET motion_node AND TARGET drive_emulator)
     MOTION_NODE_BIN="$<TARGET_FILE:motion_node>" DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>")
   add_dependencies(tt_servo_vcan_tests motion_node drive_emulator)
 endif()
+# GCC 12 under the sanitizers warns falsely inside std::regex (-Wmaybe-uninitialized).
+if((TT_SANITIZE OR TT_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(tt_servo_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
