@@ -60,6 +60,13 @@ if(TT_BUILD_TOOLS)
 endif()
 if(TT_BUILD_TESTS)
   add_subdirectory(tests)
+  # Every test binary labelled "unit": what CI runs under ASan+UBSan, so that
+  # flavour does not spend its time compiling integration tests it never runs.
+  get_property(tt_unit_test_targets GLOBAL PROPERTY TT_UNIT_TEST_TARGETS)
+  add_custom_target(tt_unit_tests)
+  if(tt_unit_test_targets)
+    add_dependencies(tt_unit_tests ${tt_unit_test_targets})
+  endif()
 endif()
 if(TT_BUILD_BENCH)
   add_subdirectory(bench)

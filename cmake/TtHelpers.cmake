@@ -60,6 +60,10 @@ function(tt_test name)
     set(ARG_TIMEOUT 300)
   endif()
   add_executable(${name} ${ARG_SOURCES})
+  if("unit" IN_LIST ARG_LABELS)
+    # Collected for tt_unit_tests: the sanitizer flavour builds only these.
+    set_property(GLOBAL APPEND PROPERTY TT_UNIT_TEST_TARGETS ${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TT_CONFIG_DIR="${TT_CONFIG_DIR}"

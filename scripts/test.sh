@@ -23,7 +23,7 @@ stage "tests (release)"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
 
 stage "sanitizer build (ASan+UBSan)"
-scripts/build.sh asan
+scripts/build.sh asan tt_unit_tests
 stage "unit tests (ASan+UBSan)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit --timeout 600
