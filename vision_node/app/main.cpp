@@ -1,6 +1,8 @@
 // vision_node: stereo capture -> ball detection -> triangulation -> link.
 // Default job: the synthetic stereo source fed by generated serves, in real
-// time, publishing to the motion_node of config/link.yaml. See docs/vision.md.
+// time, publishing to the motion_node of config/link.yaml. `--source world
+// --truth DIR` renders world_sim's serves instead (the simulated rally). See
+// docs/vision.md.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -17,7 +19,20 @@ int main(int argc, char** argv) {
   cli.add_option("--config-dir", o.config_dir, "folder with cameras.yaml, vision.yaml, ...")
       ->check(CLI::ExistingDirectory);
   cli.add_option("--source", o.source, "frame source")
-      ->check(CLI::IsMember({"synthetic", "recorded", "live"}));
+      ->check(CLI::IsMember({"synthetic", "world", "recorded", "live"}));
+  cli.add_option("--truth", o.world_dir,
+                 "world: folder with world_sim's serves.csv and truth.csv (world_epoch_ns.txt "
+                 "is written there)")
+      ->check(CLI::ExistingDirectory);
+  cli.add_option("--world-start-delay-s", o.world_start_delay_s,
+                 "world, real time: world t = 0 this long after start-up (default 1 s)")
+      ->check(CLI::Range(0.0, 600.0));
+  cli.add_option("--duration", o.duration_s,
+                 "synthetic/world: stop after this much session time (s; default: the last "
+                 "serve's end)")
+      ->check(CLI::Range(0.001, 1e6));
+  cli.add_option("--observations-out", o.observations_out,
+                 "write every observation as CSV here at exit (world_t_s with --source world)");
   cli.add_option("--recording", o.recording, "folder of a recorded sequence (--source recorded)");
   cli.add_option("--record", o.record_to, "also write every frame (and synthetic truth) here");
   cli.add_option("--motion-host", o.motion_host, "motion_node address (default: link.yaml)");
@@ -40,6 +55,10 @@ int main(int argc, char** argv) {
   cli.add_flag("--quiet", o.quiet, "no progress lines");
   CLI11_PARSE(cli, argc, argv);
   o.publish = !no_publish;
+  if (o.source == "world" && o.world_dir.empty()) {
+    std::cerr << "vision_node: --source world needs --truth DIR (world_sim serve's output)\n";
+    return 2;
+  }
   if (o.speed_min > 0.0 && o.speed_max > 0.0 && o.speed_min > o.speed_max) {
     std::cerr << "vision_node: --speed-min must not exceed --speed-max\n";
     return 2;

@@ -50,7 +50,7 @@ capture::ReadStatus SyntheticStereoSource::read(capture::Frame& out) noexcept {
       if (next_trigger_ >= frame_count_) {
         return capture::ReadStatus::kEndOfStream;
       }
-      if (next_trigger_ == 0 && realtime_) {
+      if (next_trigger_ == 0 && realtime_ && !epoch_fixed_) {
         clock_start_ = monotonicNow();
       }
       if (realtime_ && next_trigger_ > 0) {

@@ -4,6 +4,7 @@
 #include <fmt/ostream.h>
 
 #include <algorithm>
+#include <fstream>
 #include <memory>
 #include <numeric>
 #include <ostream>
@@ -16,6 +17,7 @@
 #include "tt/link/link_config.hpp"
 #include "tt/link/producer.hpp"
 #include "tt/stereo/stereo_config.hpp"
+#include "tt/vision_app/world_epoch.hpp"
 
 namespace tt::vision_app {
 
@@ -37,6 +39,26 @@ Distribution Distribution::of(std::vector<double> values) {
   return d;
 }
 
+void writeObservationsCsv(const std::string& path,
+                          const std::vector<wire::Observation>& observations,
+                          std::optional<Nanos> world_epoch) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) {
+    throw std::runtime_error("cannot write the observations file '" + path + "'");
+  }
+  out << "sequence,capture_time_ns,world_t_s,x,y,z,position_sigma_m,reprojection_error_px\n";
+  for (const wire::Observation& o : observations) {
+    const std::string world =
+        world_epoch ? fmt::format("{:.9f}", worldTimeOf(o.capture_time, *world_epoch)) : "";
+    out << fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{:.3e},{:.4f}\n", o.sequence, o.capture_time,
+                       world, o.position_m[0], o.position_m[1], o.position_m[2], o.position_sigma_m,
+                       o.reprojection_error_px);
+  }
+  if (!out) {
+    throw std::runtime_error("write to '" + path + "' failed");
+  }
+}
+
 RunReport runVision(const AppOptions& options) {
   RunReport report;
   const std::string& dir = options.config_dir;
@@ -54,6 +76,9 @@ RunReport runVision(const AppOptions& options) {
 
   SourceBundle bundle = makeSource(options, rig);
   report.source = bundle.source->description();
+  if (!bundle.note.empty()) {
+    report.source += "; " + bundle.note;
+  }
   std::unique_ptr<capture::RecordingWriter> writer;
   if (!options.record_to.empty()) {
     writer = std::make_unique<capture::RecordingWriter>(options.record_to);
@@ -80,11 +105,31 @@ RunReport runVision(const AppOptions& options) {
     v->reserve(kReserve);
   }
   observed.reserve(kReserve);
+  const bool keep_observations = options.keep_observations || !options.observations_out.empty();
+  if (keep_observations) {
+    report.observations.reserve(kReserve);
+  }
 
   capture::Frame frame;
   capture::StereoPair pair;
   wire::Observation observation;
   PairTiming timing;
+  if (bundle.start_world_clock) {
+    // Last step of start-up: the world clock's origin on the capture clock,
+    // written before the first frame so motion_node's side can rely on it.
+    const Nanos epoch = bundle.start_world_clock();
+    writeWorldEpoch(bundle.world_epoch_file, epoch);
+    report.world_epoch = epoch;
+    report.world_epoch_file = bundle.world_epoch_file;
+    fmt::print(stderr,
+               "vision_node: world t = 0 is capture-clock (CLOCK_MONOTONIC) {} ns, {}; "
+               "written to {}\n",
+               epoch,
+               options.realtime
+                   ? fmt::format("{:.3f} s from now", toSeconds(epoch - monotonicNow()))
+                   : std::string("now (--fast: virtual stamps run ahead)"),
+               bundle.world_epoch_file);
+  }
   Nanos last_render_total = 0;
   const Nanos wall_start = monotonicNow();
   Nanos last_progress = wall_start;
@@ -113,6 +158,9 @@ RunReport runVision(const AppOptions& options) {
         } else {
           ++report.publish_dropped;
         }
+      }
+      if (keep_observations) {
+        report.observations.push_back(observation);
       }
       observed.push_back(
           {pair.frame_id, Eigen::Vector3d(observation.position_m[0], observation.position_m[1],
@@ -162,6 +210,9 @@ RunReport runVision(const AppOptions& options) {
   if (bundle.evaluate) {
     report.accuracy = bundle.evaluate(observed);
   }
+  if (!options.observations_out.empty()) {
+    writeObservationsCsv(options.observations_out, report.observations, report.world_epoch);
+  }
   return report;
 }
 
@@ -173,6 +224,10 @@ void printReport(const RunReport& r, std::ostream& out) {
     }
   };
   fmt::print(out, "vision_node summary ({:.2f} s wall)\n  source: {}\n", r.wall_s, r.source);
+  if (r.world_epoch) {
+    fmt::print(out, "  world t = 0 at capture-clock {} ns (in {})\n", *r.world_epoch,
+               r.world_epoch_file);
+  }
   if (r.source_error) {
     fmt::print(out, "  SOURCE ERROR: {}\n", r.error);
   }

@@ -1,17 +1,22 @@
 #include "source_factory.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
 
 #include "tt/capture/capture_config.hpp"
 #include "tt/capture/live_source.hpp"
 #include "tt/capture/recording.hpp"
 #include "tt/core/config.hpp"
+#include "tt/vision_app/world_epoch.hpp"
 
 #if TT_HAVE_SYNTHETIC_STEREO
 #include "tt/ball/config.hpp"
 #include "tt/synthetic_stereo/evaluator.hpp"
 #include "tt/synthetic_stereo/serve_paths.hpp"
 #include "tt/synthetic_stereo/synthetic_source.hpp"
+#include "tt/synthetic_stereo/world_paths.hpp"
 #endif
 
 namespace tt::vision_app {
@@ -46,6 +51,37 @@ std::optional<Accuracy> score(const std::vector<synthetic_stereo::FrameTruth>& t
   }
   return toAccuracy(synthetic_stereo::evaluate(truth, points));
 }
+
+// world_sim's serves on the world clock; the session ends with the last
+// serve's truth.
+std::vector<synthetic_stereo::ScheduledPath> worldPaths(const AppOptions& options,
+                                                        const ball::BallModel& model,
+                                                        double& duration, std::string& note) {
+  namespace fs = std::filesystem;
+  if (options.world_dir.empty()) {
+    throw capture::SourceError("--source world needs --truth DIR (world_sim serve's output)");
+  }
+  if (!options.record_to.empty()) {
+    std::error_code a;
+    std::error_code b;
+    if (fs::weakly_canonical(options.record_to, a) == fs::weakly_canonical(options.world_dir, b)) {
+      throw capture::SourceError("--record " + options.record_to +
+                                 " would overwrite the world truth in --truth " +
+                                 options.world_dir + ": record elsewhere");
+    }
+  }
+  if (options.world_start_delay_s < 0.0 || !std::isfinite(options.world_start_delay_s)) {
+    throw capture::SourceError("--world-start-delay-s must be >= 0");
+  }
+  synthetic_stereo::WorldServePaths world =
+      synthetic_stereo::loadWorldServePaths(options.world_dir, model);
+  duration = world.end_s;
+  note = fmt::format(
+      "world serves from {} ({} serves, world time 0 to {:.3f} s, truth matches the "
+      "re-simulated flights within {:.1f} um)",
+      options.world_dir, world.serves.size(), world.end_s, 1e6 * world.max_truth_deviation_m);
+  return std::move(world.paths);
+}
 #endif
 
 }  // namespace
@@ -76,9 +112,9 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
 #endif
     return bundle;
   }
-  if (options.source != "synthetic") {
+  if (options.source != "synthetic" && options.source != "world") {
     throw capture::SourceError("unknown source '" + options.source +
-                               "' (synthetic, recorded or live)");
+                               "' (synthetic, world, recorded or live)");
   }
 #if TT_HAVE_SYNTHETIC_STEREO
   synthetic_stereo::RenderSettings render =
@@ -94,18 +130,26 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   }
   render.seed = options.seed;
   const ball::BallConfig ball = ball::loadBallConfig(options.config_dir + "/ball.yaml");
-  ball::ServeRange range = ball.serve;
-  if (options.speed_min > 0.0) {
-    range.speed.min = options.speed_min;
-  }
-  if (options.speed_max > 0.0) {
-    range.speed.max = options.speed_max;
-  }
-  synthetic_stereo::ServeSchedule schedule;
-  schedule.serves = options.serves;
-  schedule.seed = options.seed;
+  std::vector<synthetic_stereo::ScheduledPath> paths;
   double duration = 0.0;
-  auto paths = synthetic_stereo::makeServePaths(ball.model, range, schedule, duration);
+  if (options.source == "world") {
+    paths = worldPaths(options, ball.model, duration, bundle.note);
+  } else {
+    ball::ServeRange range = ball.serve;
+    if (options.speed_min > 0.0) {
+      range.speed.min = options.speed_min;
+    }
+    if (options.speed_max > 0.0) {
+      range.speed.max = options.speed_max;
+    }
+    synthetic_stereo::ServeSchedule schedule;
+    schedule.serves = options.serves;
+    schedule.seed = options.seed;
+    paths = synthetic_stereo::makeServePaths(ball.model, range, schedule, duration);
+  }
+  if (options.duration_s > 0.0) {
+    duration = options.duration_s;
+  }
   auto source = std::make_unique<synthetic_stereo::SyntheticStereoSource>(
       rig, render, std::move(paths), duration, options.realtime, monotonicNow());
   synthetic_stereo::SyntheticStereoSource* raw = source.get();
@@ -117,6 +161,18 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   if (!options.record_to.empty()) {
     const std::string path = options.record_to + "/truth.csv";
     bundle.finish = [raw, path]() { synthetic_stereo::writeTruthCsv(path, raw->truth()); };
+  }
+  if (options.source == "world") {
+    bundle.world_epoch_file =
+        (std::filesystem::path(options.world_dir) / kWorldEpochFileName).string();
+    const Nanos delay = options.realtime ? fromSeconds(options.world_start_delay_s) : 0;
+    bundle.start_world_clock = [raw, delay]() {
+      // Real time: trigger k exposes from epoch + k / fps, so the session
+      // axis is the world clock. Fast: virtual stamps from now on.
+      const Nanos epoch = monotonicNow() + delay;
+      raw->startAt(epoch);
+      return epoch;
+    };
   }
   bundle.source = std::move(source);
   return bundle;

@@ -28,6 +28,13 @@ struct SourceBundle {
   std::function<std::uint64_t()> overruns;
   /// Called once at the end (e.g. to save the truth next to a recording).
   std::function<void()> finish;
+  /// World source: fixes world t = 0 on the capture clock just before the
+  /// first read (after the rest of start-up) and returns that instant.
+  std::function<Nanos()> start_world_clock;
+  /// Where the world epoch goes (world source).
+  std::string world_epoch_file;
+  /// Appended to the source's description in the report.
+  std::string note;
 };
 
 SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig);

@@ -33,6 +33,17 @@ class SyntheticStereoSource final : public capture::FrameSource {
                         std::vector<ScheduledPath> paths, double duration_s, bool realtime,
                         Nanos clock_start = 0);
 
+  /// Fixes the session's origin on the monotonic clock before the first
+  /// read: trigger k's exposure then starts at `epoch` + k / fps (in real
+  /// time the first read waits for it) instead of at the first read. This is
+  /// how the world clock's t = 0 becomes a known capture-clock instant.
+  void startAt(Nanos epoch) noexcept {
+    clock_start_ = epoch;
+    epoch_fixed_ = true;
+  }
+  /// The capture-clock instant of session time 0 (valid once fixed or read).
+  [[nodiscard]] Nanos epoch() const noexcept { return clock_start_; }
+
   capture::ReadStatus read(capture::Frame& out) noexcept override;
   [[nodiscard]] const std::string& lastError() const noexcept override { return error_; }
   [[nodiscard]] std::string description() const override;
@@ -57,6 +68,7 @@ class SyntheticStereoSource final : public capture::FrameSource {
   std::vector<ScheduledPath> paths_;
   bool realtime_;
   Nanos clock_start_;
+  bool epoch_fixed_ = false;
   std::uint64_t frame_count_;
   std::uint64_t next_trigger_ = 0;
   int next_side_ = 0;  // 0 left, 1 right, of trigger next_trigger_ - 1

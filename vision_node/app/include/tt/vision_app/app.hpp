@@ -16,7 +16,7 @@ namespace tt::vision_app {
 
 struct AppOptions {
   std::string config_dir;
-  std::string source = "synthetic";  ///< synthetic | recorded | live
+  std::string source = "synthetic";  ///< synthetic | recorded | live | world
   std::string recording;             ///< folder, for --source recorded
   std::string record_to;             ///< optional: also write every frame here
   bool publish = true;               ///< send observations to a motion_node
@@ -31,6 +31,19 @@ struct AppOptions {
   double drop_probability = -1.0;
   double ambient_light = -1.0;  ///< < 0: synthetic_stereo.yaml
   bool quiet = false;           ///< no progress lines
+  /// --source world: folder of world_sim's serves.csv and truth.csv; the
+  /// capture-clock instant of world t = 0 is written there (world_epoch.hpp).
+  std::string world_dir;
+  /// --source world, real time: world t = 0 this long after start-up, so a
+  /// motion_node can connect before the first serve.
+  double world_start_delay_s = 1.0;
+  /// > 0: stop after this much session (world) time instead of at the end
+  /// of the last serve (synthetic and world sources).
+  double duration_s = 0.0;
+  /// Keep every published-or-not observation in RunReport::observations.
+  bool keep_observations = false;
+  /// Optional CSV of every observation (written at exit; implies keeping them).
+  std::string observations_out;
 };
 
 /// Sorted samples with percentiles.
@@ -72,6 +85,11 @@ struct RunReport {
   std::uint64_t published = 0;
   std::uint64_t publish_dropped = 0;
   std::optional<Accuracy> accuracy;
+  /// --source world: capture-clock instant of world t = 0 and where it was written.
+  std::optional<Nanos> world_epoch;
+  std::string world_epoch_file;
+  /// With keep_observations / observations_out: every observation, in order.
+  std::vector<wire::Observation> observations;
   double wall_s = 0.0;
   bool source_error = false;
   std::string error;
@@ -80,6 +98,12 @@ struct RunReport {
 /// Runs the whole job; throws config::ConfigError / capture::SourceError at
 /// start-up on bad configuration or an absent device.
 RunReport runVision(const AppOptions& options);
+/// CSV of observations: sequence,capture_time_ns,world_t_s,x,y,z,
+/// position_sigma_m,reprojection_error_px (world_t_s empty without an epoch);
+/// throws std::runtime_error naming the file.
+void writeObservationsCsv(const std::string& path,
+                          const std::vector<wire::Observation>& observations,
+                          std::optional<Nanos> world_epoch);
 /// The exit summary, human readable.
 void printReport(const RunReport& report, std::ostream& out);
 
