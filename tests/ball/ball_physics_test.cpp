@@ -188,6 +188,41 @@ TEST(BallBounce, LinearModelIsThePapersFormula) {
   EXPECT_NEAR(s.velocity.z(), -0.87613 * -3.0 + 0.32194, 1e-12);
 }
 
+TEST(BallBounce, LinearSpinGainGivesTheSpinOfTheImpulseModel) {
+  // With spin_gain 1 the linear model spins the ball as the friction impulse
+  // that makes its tangential change would: compared with applyImpact (an
+  // independent computation of impulse and spin) on the same velocity change.
+  const double r = 0.02;
+  const tb::ImpactParams p{0.88, 0.25};
+  for (const Vec3& w0 : {Vec3(0, 0, 0), Vec3(0, -300, 20), Vec3(50, 120, -40)}) {
+    const Vec3 v0(3.4, 0.3, -3.1);
+    Vec3 v1 = v0;
+    Vec3 w1 = w0;
+    tb::applyImpact(p, r, Vec3::UnitZ(), Vec3::Zero(), v1, w1);
+    tb::TableBounceModel b;
+    b.linear.k = v1.cwiseQuotient(v0);
+    b.linear.b.setZero();
+    b.linear.spin_gain = 1.0;
+    tb::BallState s = state(Vec3(0.5, 0, r), v0);
+    s.spin = w0;
+    b.apply(s, r);
+    EXPECT_LT((s.velocity - v1).norm(), 1e-12);
+    EXPECT_LT((s.spin - w1).norm(), 1e-9) << "w0 " << w0.transpose();
+    // The paper's model (gain 0) keeps the spin.
+    b.linear.spin_gain = 0.0;
+    tb::BallState t = state(Vec3(0.5, 0, r), v0);
+    t.spin = w0;
+    b.apply(t, r);
+    EXPECT_EQ(t.spin, w0);
+  }
+  // A ball skidding forward leaves with topspin (w_y > 0 for +x motion).
+  tb::TableBounceModel b;
+  b.linear.spin_gain = 1.0;
+  tb::BallState s = state(Vec3(0.5, 0, r), Vec3(4.0, 0.0, -3.0));
+  b.apply(s, r);
+  EXPECT_NEAR(s.spin.y(), 1.5 / r * (1.0 - 0.68) * 4.0, 1e-9);
+}
+
 TEST(BallBounce, SpinImpactConservesAngularMomentumAboutContactAndLosesEnergy) {
   // For an impulse through the contact point, angular momentum about that
   // point is conserved: m r_c x v + I w, with r_c the centre relative to it.

@@ -184,6 +184,42 @@ TEST(BallEstimator, RestartsWhenTheBallIsLostOrReplaced) {
   EXPECT_LT((est.estimate().state.position - traj_b.samples.back().state.position).norm(), 0.01);
 }
 
+TEST(BallEstimator, RestartAtABounceTheModelGotWrongKeepsTheBounce) {
+  // The true ball bounces earlier and far harder than the estimator's bounce
+  // model says, so the observations after the bounce are rejected until the track
+  // restarts on them. The restarted track is the same ball just after its
+  // bounce: it must keep the bounce, or the prediction would wait for a
+  // bounce that already happened and call the ball out.
+  const tb::BallConfig c = defaults();
+  tb::BallModel truth_model = c.model;
+  truth_model.bounce.linear.k = Vec3(0.68, 0.72, -0.95);
+  truth_model.table.ball_radius = 0.04;  // and 2 cm higher: earlier than the model expects
+  tb::BallModel est_model = c.model;
+  est_model.bounce.linear.k = Vec3(0.68, 0.72, -0.35);
+  tb::BallState serve;
+  for (std::uint64_t seed = 1; seed < 100; ++seed) {
+    serve = tb::generateServe(c.model, c.serve, seed);
+    serve.spin.setZero();
+    if (tb::isValidServe(truth_model, c.serve, serve)) {
+      break;
+    }
+  }
+  ASSERT_TRUE(tb::isValidServe(truth_model, c.serve, serve));
+  const tb::BallState truth = trueStroke(truth_model, serve, c.estimator.stroke_plane_x);
+  const auto traj = tb::sampleTrajectory(truth_model, serve, 125.0, truth.t - 0.06);
+  ASSERT_EQ(traj.bounces.size(), 1U);
+  ASSERT_GT(traj.bounces[0].position.x(), 0.0);
+  tt::testing::ObservationNoise noise;
+  noise.sigma_m = 0.001;
+  te::BallEstimator est(est_model, c.estimator);
+  for (const auto& o : tt::testing::observe(traj, noise, 5)) {
+    (void)est.update(o.obs);
+  }
+  ASSERT_GE(est.estimate().restarts, 1U) << "the bounce mismatch must force a restart";
+  EXPECT_EQ(est.estimate().robot_bounces, 1);
+  EXPECT_EQ(est.prediction().status, te::PredictionStatus::kOk);
+}
+
 TEST(BallEstimator, NonFiniteAndOutOfOrderObservationsAreIgnored) {
   const tb::BallConfig c = defaults();
   te::BallEstimator est(c.model, c.estimator);

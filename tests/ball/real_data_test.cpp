@@ -64,11 +64,17 @@ TEST(RealData, HeldOutPredictionMeetsTwiceTheGoals) {
     }
   }
   ASSERT_GE(cases.size(), 30U);
+  // The evaluation tool's defaults: spin per flight, k_m and the bounce's spin gain fitted.
   tf::FitOptions opt;
   opt.fit_spin = true;
+  opt.fit_magnus = true;
+  opt.fit_spin_gain = true;
   const auto fit = tf::fitFlights(fit_set, cfg.model, tf::LabFrame{}, opt);
-  const auto rows =
-      tf::evaluate(cases, {0.2, 0.1}, tf::estimatorPredictor(fit.model, cfg.estimator, fit.frame));
+  // Real balls leave the table with forward roll.
+  EXPECT_GT(fit.model.bounce.linear.spin_gain, 0.3);
+  const auto rows = tf::evaluate(
+      cases, {0.2, 0.1},
+      tf::estimatorPredictor(fit.model, tf::realFlightSettings(cfg.estimator), fit.frame));
   const auto naive = tf::evaluate(cases, {0.2, 0.1}, tf::naivePredictor(fit.frame));
   const auto* r200 = tf::findRow(rows, 0.2, "all");
   const auto* r100 = tf::findRow(rows, 0.1, "all");
@@ -78,6 +84,7 @@ TEST(RealData, HeldOutPredictionMeetsTwiceTheGoals) {
   ASSERT_NE(n200, nullptr);
   EXPECT_GE(r200->stats.count, 30U);
   EXPECT_LE(r200->stats.failures, 1U);
+  EXPECT_LE(r100->stats.failures, 1U);
   // Goals (issue 4): 200 ms median <= 10 mm, p90 <= 25 mm; 100 ms median
   // <= 5 mm; median time error <= 2 ms. Asserted at twice their value.
   EXPECT_LE(r200->stats.median_pos, 0.020);

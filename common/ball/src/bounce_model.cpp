@@ -33,7 +33,14 @@ void applyImpact(const ImpactParams& p, double ball_radius, const Vec3& n,
 
 void TableBounceModel::apply(BallState& s, double ball_radius) const noexcept {
   if (kind == BounceKind::kLinear) {
+    const Vec3 before = s.velocity;
     s.velocity = linear.k.cwiseProduct(s.velocity) + linear.b;
+    if (linear.spin_gain != 0.0) {
+      // Spin from the tangential impulse that made the tangential change.
+      Vec3 dv_t = s.velocity - before;
+      dv_t.z() = 0.0;
+      s.spin -= linear.spin_gain * (1.5 / ball_radius) * Vec3::UnitZ().cross(dv_t);
+    }
     return;
   }
   applyImpact(spin, ball_radius, Vec3::UnitZ(), Vec3::Zero(), s.velocity, s.spin);

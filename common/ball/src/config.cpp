@@ -49,6 +49,7 @@ BallConfig readBallConfig(const Reader& root) {
   const Reader linear = bounce.child("linear");
   m.bounce.linear.k = readVec3(linear, "k");
   m.bounce.linear.b = readVec3(linear, "b");
+  m.bounce.linear.spin_gain = linear.getOr<double>("spin_gain", 0.0, -2.0, 4.0);
   if (!(m.bounce.linear.k.z() < 0.0)) {
     linear.fail("k", "the z factor must be negative (the ball must leave the table)");
   }

@@ -105,6 +105,27 @@ void BallEstimator::propagate(double t) noexcept {
   }
 }
 
+void BallEstimator::carryBounces(const ball::BallState& old, int old_bounces,
+                                 int old_robot_bounces) noexcept {
+  // The usual cause of a restart within a flight is a bounce that came
+  // earlier or harder than the model said: the old track was falling onto
+  // the table and the new one rises from near it. It is the same ball, so it
+  // keeps the bounces seen and gains this one (else the prediction would
+  // wait for a bounce that already happened). Any other restart is a new ball.
+  const ball::BallState& now = estimate_.state;
+  const double r = model_.table.ball_radius;
+  const bool same_ball = (now.position - old.position).norm() < kSameBallDistance;
+  const bool low =
+      old.position.z() < r + kBounceWindowHeight && now.position.z() < r + kBounceWindowHeight;
+  const bool over_table = std::abs(now.position.x()) <= model_.table.halfLength() &&
+                          std::abs(now.position.y()) <= model_.table.halfWidth();
+  if (!(same_ball && low && over_table && old.velocity.z() < 0.0 && now.velocity.z() > 0.0)) {
+    return;
+  }
+  estimate_.bounces = old_bounces + 1;
+  estimate_.robot_bounces = old_robot_bounces + (now.position.x() > 0.0 ? 1 : 0);
+}
+
 void BallEstimator::remember(const Observation& obs) noexcept {
   for (int i = kRecent - 1; i > 0; --i) {
     rejected_[static_cast<std::size_t>(i)] = rejected_[static_cast<std::size_t>(i - 1)];
@@ -191,6 +212,7 @@ UpdateResult BallEstimator::update(const Observation& obs) noexcept {
       const Observation latest = rejected_[0];
       const Observation previous = rejected_[1];
       startFrom(previous, latest);
+      carryBounces(saved_state, saved_bounces, saved_robot_bounces);
       repredict();
       return UpdateResult::kTrackRestarted;
     }

@@ -85,6 +85,10 @@ int main(int argc, char** argv) {
   std::string split = "held-out";
   std::string png;
   bool spin = true;
+  bool magnus = true;
+  bool spin_gain = true;
+  double bounce_sigma = -1.0;
+  bool config_settings = false;
   double sigma = 0.0;
   double accel_noise = -1.0;
   app.add_option("--data", data_dir, "MPI data folder")->check(CLI::ExistingDirectory);
@@ -95,19 +99,34 @@ int main(int argc, char** argv) {
   app.add_flag("--spin,!--no-spin", spin,
                "fit a spin per flight with the Magnus term (default) and let the estimator "
                "estimate spin");
+  app.add_flag("--magnus,!--no-magnus", magnus,
+               "with spin, also fit the Magnus coefficient k_m (default)");
+  app.add_flag("--spin-gain,!--no-spin-gain", spin_gain,
+               "with spin and the linear bounce, also fit the spin the bounce gives (default)");
   app.add_option("--split", split, "flights to evaluate")
-      ->check(CLI::IsMember({"held-out", "all"}));
+      ->check(CLI::IsMember({"held-out", "fit", "all"}));
+  app.add_flag("--config-settings", config_settings,
+               "run the estimator with the config's settings as they are (the simulator's) "
+               "instead of the real-flight settings");
   app.add_option("--sigma", sigma, "override the estimator's measurement sigma (m)");
   app.add_option("--accel-noise", accel_noise, "override the estimator's process noise");
+  app.add_option("--bounce-sigma", bounce_sigma,
+                 "override the estimator's bounce_velocity_sigma (m/s)");
   app.add_option("--plot", png, "write a PNG of error vs lead time here");
   CLI11_PARSE(app, argc, argv);
   try {
     tt::ball::BallConfig cfg = tt::ball::loadBallConfig(config);
+    if (!config_settings) {
+      cfg.estimator = tt::ball_fit::realFlightSettings(cfg.estimator);
+    }
     if (sigma > 0.0) {
       cfg.estimator.measurement_sigma_m = sigma;
     }
     if (accel_noise >= 0.0) {
       cfg.estimator.accel_noise = accel_noise;
+    }
+    if (bounce_sigma >= 0.0) {
+      cfg.estimator.bounce_velocity_sigma = bounce_sigma;
     }
     const auto flights = tt::ball_fit::loadMpiDataset(data_dir);
     std::vector<const tt::ball_fit::Flight*> fit_set;
@@ -117,7 +136,10 @@ int main(int argc, char** argv) {
       if (!tt::ball_fit::isHeldOut(f)) {
         fit_set.push_back(&f);
       }
-      if (split == "all" || tt::ball_fit::isHeldOut(f)) {
+      // "fit" evaluates the fitted flights themselves: for choosing estimator
+      // settings without looking at the held-out flights.
+      const bool evaluated = split == "all" || (split == "fit") != tt::ball_fit::isHeldOut(f);
+      if (evaluated) {
         tt::ball_fit::EvalCase c;
         if (tt::ball_fit::makeEvalCase(f, c)) {
           cases.push_back(c);
@@ -127,11 +149,16 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("fitting the model on %zu flights (even indices)...\n", fit_set.size());
+    std::printf("estimator: sigma %.4f m, accel noise %.3f, bounce sigma %.3f m/s\n",
+                cfg.estimator.measurement_sigma_m, cfg.estimator.accel_noise,
+                cfg.estimator.bounce_velocity_sigma);
     tt::ball::BallModel start = cfg.model;
     start.bounce.kind =
         bounce == "spin" ? tt::ball::BounceKind::kSpin : tt::ball::BounceKind::kLinear;
     tt::ball_fit::FitOptions opt;
     opt.fit_spin = spin;
+    opt.fit_magnus = spin && magnus;
+    opt.fit_spin_gain = spin && spin_gain;
     const auto fit =
         tt::ball_fit::fitFlights(fit_set, start, tt::ball_fit::LabFrame{}, opt,
                                  [](int it, double rms, const tt::ball_fit::FitReport&) {
@@ -142,10 +169,10 @@ int main(int argc, char** argv) {
     const auto& b = fit.model.bounce.linear.b;
     std::printf(
         "fitted: kd %.4f km %.5f K (%.3f %.3f %.3f) b (%.3f %.3f %.3f) e %.3f mu %.3f "
-        "offset %.3f lab table z %.4f\n",
+        "offset %.3f spin gain %.3f lab table z %.4f\n",
         fit.model.flight.drag_kd, fit.model.flight.magnus_km, k.x(), k.y(), k.z(), b.x(), b.y(),
         b.z(), fit.model.bounce.spin.restitution, fit.model.bounce.spin.friction,
-        fit.model.bounce.spin.normal_offset, fit.frame.table_z);
+        fit.model.bounce.spin.normal_offset, fit.model.bounce.linear.spin_gain, fit.frame.table_z);
     std::printf("evaluating %zu flights (%s; %zu skipped without post-bounce samples)\n",
                 cases.size(), split.c_str(), skipped);
     tt::ball::BallModel model = fit.model;

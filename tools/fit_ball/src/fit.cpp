@@ -10,8 +10,8 @@ bool fitStateBlock(const ball::BallModel& model, const LabFrame& frame, const Fl
 
 namespace {
 
-// kd, km, K(3), b(3), restitution, friction, table_z, normal offset
-constexpr int kGlobals = 12;
+// kd, km, K(3), b(3), restitution, friction, table_z, normal offset, linear spin gain
+constexpr int kGlobals = 13;
 
 using VecG = Eigen::Matrix<double, kGlobals, 1>;
 using MatG = Eigen::Matrix<double, kGlobals, kGlobals>;
@@ -21,7 +21,8 @@ using MatX = Eigen::MatrixXd;
 VecG packGlobals(const ball::BallModel& m, const LabFrame& f) {
   VecG g;
   g << m.flight.drag_kd, m.flight.magnus_km, m.bounce.linear.k, m.bounce.linear.b,
-      m.bounce.spin.restitution, m.bounce.spin.friction, f.table_z, m.bounce.spin.normal_offset;
+      m.bounce.spin.restitution, m.bounce.spin.friction, f.table_z, m.bounce.spin.normal_offset,
+      m.bounce.linear.spin_gain;
   return g;
 }
 
@@ -34,6 +35,7 @@ void unpackGlobals(const VecG& g, ball::BallModel& m, LabFrame& f) {
   m.bounce.spin.friction = g[9];
   f.table_z = g[10];
   m.bounce.spin.normal_offset = g[11];
+  m.bounce.linear.spin_gain = g[12];
 }
 
 // Per-flight unknowns: position, velocity and (with spin) spin at the first sample.
@@ -210,7 +212,8 @@ FitReport fitFlights(const std::vector<const Flight*>& flights, const ball::Ball
                                  imp,
                                  imp,
                                  options.fit_table_z,
-                                 imp};
+                                 imp,
+                                 lin && options.fit_spin && options.fit_spin_gain};
   std::vector<Vec3> scratch;
   std::vector<Eigen::VectorXd> weights(nf);
 

@@ -4,6 +4,12 @@
 
 namespace tt::ball_fit {
 
+ball::EstimatorSettings realFlightSettings(ball::EstimatorSettings base) {
+  base.accel_noise = 0.8;
+  base.bounce_velocity_sigma = 0.15;
+  return base;
+}
+
 Predictor estimatorPredictor(const ball::BallModel& model, const ball::EstimatorSettings& settings,
                              const LabFrame& frame) {
   return [model, settings, frame](const EvalCase& c, std::size_t n_obs, Vec3& p_lab, double& t) {

@@ -7,10 +7,16 @@
 
 namespace tt::ball {
 
-/// Paper section 4.3: v+ = diag(K) v- + b, spin left unchanged.
+/// Paper section 4.3: v+ = diag(K) v- + b. The paper leaves the spin
+/// unchanged (spin_gain 0). The tangential velocity change is made by a
+/// friction impulse at the contact point, which also spins the ball: for a
+/// hollow sphere (I = 2/3 m r^2) dw = -3/(2 r) n x dv_t. spin_gain scales
+/// that spin change (1 = the impulse's own), so a ball that leaves the table
+/// with forward roll curves down by the Magnus term as real balls do.
 struct LinearBounce {
   Vec3 k{0.68, 0.72, -0.88};  ///< MPI: tangential 0.68 (x), 0.72 (y), restitution 0.88
   Vec3 b{0.0, 0.0, 0.0};      ///< m/s
+  double spin_gain = 0.0;     ///< 0: spin unchanged (the paper); 1: impulse-consistent
 };
 
 /// Impulse model with normal restitution and tangential friction.

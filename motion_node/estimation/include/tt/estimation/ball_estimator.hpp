@@ -68,11 +68,16 @@ class BallEstimator {
 
  private:
   static constexpr int kRecent = 8;
+  /// A restart whose first state lies this close to the old track's is the same ball.
+  static constexpr double kSameBallDistance = 0.3;
+  /// Both tracks this close above the table (ball centre above r): a bounce between them.
+  static constexpr double kBounceWindowHeight = 0.15;
 
   void startFrom(const Observation& first, const Observation& second) noexcept;
   void propagate(double t) noexcept;
   void repredict() noexcept;
   void remember(const Observation& obs) noexcept;
+  void carryBounces(const ball::BallState& old, int old_bounces, int old_robot_bounces) noexcept;
 
   ball::BallModel model_;
   ball::EstimatorSettings settings_;

@@ -22,6 +22,9 @@ struct FitOptions {
   bool fit_spin = false;
   /// Also fit k_m (only the bounce separates it from the spin magnitude).
   bool fit_magnus = false;
+  /// With fit_spin and the linear bounce, also fit its spin_gain (the spin
+  /// the bounce's friction impulse gives the ball).
+  bool fit_spin_gain = false;
   int iterations = 12;
   double huber_m = 0.01;  ///< residuals above this get weight huber/|r|
 };
