@@ -211,9 +211,13 @@ TEST(VisionWorldTest, BadTruthIsAClearErrorNamingTheFile) {
   missing.world_dir.clear();
   EXPECT_THROW((void)runVision(missing), capture::SourceError);
 
-  AppOptions overwrite = worldOptions(w.dir);
-  overwrite.record_to = w.dir.string();
-  EXPECT_THROW((void)runVision(overwrite), capture::SourceError);
+  // Recording into the truth folder would overwrite truth.csv: refused,
+  // however the folder is spelt.
+  for (const std::string& same : {w.dir.string(), w.dir.string() + "/", w.dir.string() + "/."}) {
+    AppOptions overwrite = worldOptions(w.dir);
+    overwrite.record_to = same;
+    EXPECT_THROW((void)runVision(overwrite), capture::SourceError) << same;
+  }
 }
 
 TEST(WorldEpochTest, RoundTripAndMalformedFiles) {

@@ -62,9 +62,9 @@ std::vector<synthetic_stereo::ScheduledPath> worldPaths(const AppOptions& option
     throw capture::SourceError("--source world needs --truth DIR (world_sim serve's output)");
   }
   if (!options.record_to.empty()) {
-    std::error_code a;
-    std::error_code b;
-    if (fs::weakly_canonical(options.record_to, a) == fs::weakly_canonical(options.world_dir, b)) {
+    // A folder that does not exist yet cannot be the (existing) truth folder.
+    std::error_code error;
+    if (fs::equivalent(options.record_to, options.world_dir, error) && !error) {
       throw capture::SourceError("--record " + options.record_to +
                                  " would overwrite the world truth in --truth " +
                                  options.world_dir + ": record elsewhere");
