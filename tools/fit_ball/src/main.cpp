@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   bool fix_table = false;
   bool spin = false;
   bool magnus = false;
+  bool spin_gain = false;
 
   std::string bounce = "linear";
   app.add_option("--data", data_dir, "MPI data folder (four CSV files)");
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
   app.add_flag("--fix-table", fix_table, "keep the table height at its start value");
   app.add_flag("--spin", spin, "fit a spin per flight (Magnus term)");
   app.add_flag("--magnus", magnus, "with --spin, also fit the Magnus coefficient");
+  app.add_flag("--spin-gain", spin_gain,
+               "with --spin and --bounce linear, also fit the spin the bounce gives the ball");
   app.add_option("--bounce", bounce, "bounce model to fit")
       ->check(CLI::IsMember({"linear", "spin"}));
   app.add_option("--out", out_yaml, "write the fitted coefficients as YAML here");
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     opt.fit_table_z = !fix_table;
     opt.fit_spin = spin;
     opt.fit_magnus = magnus;
+    opt.fit_spin_gain = spin_gain;
     tt::ball::BallModel start = cfg.model;
     start.bounce.kind =
         bounce == "spin" ? tt::ball::BounceKind::kSpin : tt::ball::BounceKind::kLinear;
@@ -73,10 +77,10 @@ int main(int argc, char** argv) {
           const auto& b = r.model.bounce.linear.b;
           std::printf(
               "iteration %2d  rms %.2f mm  kd %.4f  km %.5f  K (%.4f %.4f %.4f)  "
-              "b (%.4f %.4f %.4f)  e %.4f  mu %.4f  offset %.4f  table_z %.4f\n",
+              "b (%.4f %.4f %.4f)  gain %.3f  e %.4f  mu %.4f  offset %.4f  table_z %.4f\n",
               it, rms * 1e3, r.model.flight.drag_kd, r.model.flight.magnus_km, k.x(), k.y(), k.z(),
-              b.x(), b.y(), b.z(), r.model.bounce.spin.restitution, r.model.bounce.spin.friction,
-              r.model.bounce.spin.normal_offset, r.frame.table_z);
+              b.x(), b.y(), b.z(), r.model.bounce.linear.spin_gain, r.model.bounce.spin.restitution,
+              r.model.bounce.spin.friction, r.model.bounce.spin.normal_offset, r.frame.table_z);
           std::fflush(stdout);
         });
     std::printf("\n%-26s %5s %9s %9s %9s %s\n", "flight", "n", "rms mm", "pre mm", "post mm",
@@ -99,13 +103,14 @@ int main(int argc, char** argv) {
     std::snprintf(text, sizeof text,
                   "# tt_fit_ball on %zu flights, rms %.2f mm\nflight:\n  drag_kd: %.5f\n"
                   "  magnus_km: %.6f\nbounce:\n  model: %s\n  linear:\n"
-                  "    k: [%.5f, %.5f, %.5f]\n    b: [%.5f, %.5f, %.5f]\n"
+                  "    k: [%.5f, %.5f, %.5f]\n    b: [%.5f, %.5f, %.5f]\n    spin_gain: %.4f\n"
                   "  spin:\n    restitution: %.4f\n    friction: %.4f\n    normal_offset: %.4f\n"
                   "lab_table_z: %.5f\n",
                   chosen.size(), rep.rms * 1e3, rep.model.flight.drag_kd,
                   rep.model.flight.magnus_km, bounce.c_str(), k.x(), k.y(), k.z(), b.x(), b.y(),
-                  b.z(), rep.model.bounce.spin.restitution, rep.model.bounce.spin.friction,
-                  rep.model.bounce.spin.normal_offset, rep.frame.table_z);
+                  b.z(), rep.model.bounce.linear.spin_gain, rep.model.bounce.spin.restitution,
+                  rep.model.bounce.spin.friction, rep.model.bounce.spin.normal_offset,
+                  rep.frame.table_z);
     std::printf("\n%s", text);
     if (!out_yaml.empty()) {
       std::ofstream(out_yaml) << text;
