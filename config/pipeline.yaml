@@ -5,14 +5,21 @@ pipeline:
   commit_time_s: 0.12
   # The stroke starts this long before the strike (s); until then the arm
   # waits at the ready posture and every re-plan starts from rest there.
-  # Longer approaches need a backswing the joint limits cut (docs/pipeline.md).
-  approach_time_s: 0.2
+  approach_time_s: 0.6
+  # The last backswing_time_s of the approach is the swing from rest at the
+  # backswing pose p_s - v_s * backswing_time_s / 2 (docs/pipeline.md): the
+  # racket speed at contact then needs no more than this to build up.
+  backswing_time_s: 0.3
+  # Re-plans while the arm moves start from the executed plan's state this
+  # long after the estimate (s): no later than the servo's lead (3 cycles =
+  # 9 ms) after the publish, so the servo never samples before the new start.
+  replan_delay_s: 0.006
   # Less time than this before the strike (s): the ball is not played.
   min_stroke_time_s: 0.1
   # Landing point (x, y) on the opponent's half, world frame (m).
   target: [-0.8, 0.0]
   # push_block | chop | loop | drive | smash (config/strokes.yaml).
-  pattern: drive
+  pattern: push_block
   # Stroke points beyond this fraction of the arm's reach from the shoulder
   # are refused before IK ("not reachable").
   reach_fraction: 0.95

@@ -28,15 +28,21 @@ world:
   truth_duration_s: 1.2
 
   serve:
-    # Launch box behind and above the opponent's end line (x < -1.37).
+    # A launcher aimed at the robot's forehand, like a training robot serves
+    # to one region: launch box behind and above the opponent's end line
+    # (x < -1.37), right of the midline. With the headings below, the balls
+    # cross the stroke plane at y 0.48-0.64 m and mostly 0.25-0.40 m above the
+    # table, where this arm's push stroke is feasible (docs/pipeline.md; the
+    # arm's shoulder is at y 0.1, z 0.63).
     x: [-1.55, -1.40]
-    y: [-0.30, 0.30]
-    z: [0.20, 0.35]
-    # A launcher-like, medium-paced ball (m/s) aimed slightly up over the net.
-    speed: [4.5, 6.5]
-    elevation: [0.05, 0.25]
-    # Heading from +x toward +y: keeps the bounce on the robot's half.
-    azimuth: [-0.10, 0.10]
+    y: [0.20, 0.28]
+    z: [0.45, 0.55]
+    # A medium-paced ball (m/s) aimed up over the net: it bounces near the
+    # middle of the robot's half and rises to the stroke plane.
+    speed: [4.5, 5.5]
+    elevation: [0.25, 0.35]
+    # Heading from +x toward +y (rad): toward the robot's right.
+    azimuth: [0.10, 0.12]
     # rad/s; > 0 topspin. A moderate spread around a flat ball.
     topspin: [-60.0, 60.0]
     sidespin: [-20.0, 20.0]

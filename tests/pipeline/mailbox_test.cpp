@@ -60,7 +60,7 @@ TEST(TrajectoryMailbox, ConcurrentReaderNeverSeesATornPlan) {
   EXPECT_EQ(box.take()->id, 20000U);
 }
 
-TEST(PlanReferenceSource, ReadyBeforeAPlanThenThePlanOnTheMotionClock) {
+TEST(PlanReferenceSource, ReadyBeforeAPlanThenItsFirstSampleThenThePlanOnTheMotionClock) {
   TrajectoryMailbox box(16);
   ManualClock clock(10 * kNanosPerSecond);
   const kinematics::JointVector ready = kinematics::JointVector::Constant(0.5);
@@ -77,8 +77,10 @@ TEST(PlanReferenceSource, ReadyBeforeAPlanThenThePlanOnTheMotionClock) {
   p.id = 7;
   p.start = clock.now() + 30 * kNanosPerMilli;
   box.publish();
-  ASSERT_TRUE(source.sample(12 * kNanosPerMilli, q));  // before the plan's start
-  EXPECT_EQ(q[0], 0.5);
+  // Before the plan's start: its first sample (a re-plan starts where the
+  // executed plan is, so this is never a jump back to ready mid-swing).
+  ASSERT_TRUE(source.sample(12 * kNanosPerMilli, q));
+  EXPECT_EQ(q[0], 1.0);
   EXPECT_EQ(source.takenId(), 7U);
   EXPECT_EQ(source.takenAt(), clock.now() + 3 * kNanosPerMilli);  // that cycle, minus the lead
   ASSERT_TRUE(source.sample(30 * kNanosPerMilli + 4500 * kNanosPerMicro, q));

@@ -13,6 +13,7 @@
 #include "tt/kinematics/arm_model.hpp"
 #include "tt/pipeline/pipeline.hpp"
 #include "tt/strike/stroke_patterns.hpp"
+#include "tt/world/world_config.hpp"
 
 namespace tt::pipeline::testing {
 
@@ -58,12 +59,21 @@ inline Serve makeServe(const ball::BallConfig& c, std::uint64_t seed) {
   return s;
 }
 
-/// The first valid serve from `seed` on whose stroke point lies near the
-/// ready racket (forehand side, y > 0.3 m): inside the reachable workspace.
+/// The serve ranges of config/world.yaml (the simulated launcher).
+inline const ball::ServeRange& worldServes() {
+  static const ball::ServeRange range = world::loadWorldConfig(configPath("world.yaml")).serve;
+  return range;
+}
+
+/// The first valid serve of world.yaml's launcher from `seed` on whose stroke
+/// point lies in the middle of the arm's forehand stroke region (docs/pipeline.md).
 inline Serve makeForehandServe(const ball::BallConfig& c, std::uint64_t seed) {
+  ball::BallConfig world = c;
+  world.serve = worldServes();
   for (;; ++seed) {
-    Serve s = makeServe(c, seed);
-    if (s.at_plane.position.y() > 0.3 && s.at_plane.position.z() > 0.12) return s;
+    Serve s = makeServe(world, seed);
+    const auto& p = s.at_plane.position;
+    if (p.y() > 0.52 && p.y() < 0.62 && p.z() > 0.3 && p.z() < 0.45) return s;
   }
 }
 

@@ -75,19 +75,6 @@ PipelineConfig defaults() {
   return loadPipelineConfig(configPath("pipeline.yaml"));
 }
 
-/// The shipped stroke tolerances (0.5 mm, 0.02 m/s at T) refuse every stroke
-/// the return planner asks for from the ready posture (the arm's limits keep
-/// the racket 2-25 cm and 1-4 m/s off; see docs/pipeline.md). To exercise
-/// the striking path these tests accept such approximate plans.
-PipelineModels lenientModels() {
-  PipelineModels m = testing::models();
-  m.stroke_kinematics.position_tolerance = 0.3;
-  m.stroke_kinematics.orientation_tolerance = 3.2;
-  m.stroke_kinematics.velocity_tolerance = 10.0;
-  m.stroke_kinematics.angular_velocity_tolerance = 1e3;
-  return m;
-}
-
 TEST(PipelineConfig, LoadsTheShippedFileAndNamesBadValues) {
   const PipelineConfig c = defaults();
   EXPECT_GT(c.commit_time_s, 0.0);
@@ -104,15 +91,23 @@ TEST(PipelineConfig, LoadsTheShippedFileAndNamesBadValues) {
     }
   };
   const std::string good =
-      "pipeline:\n  commit_time_s: 0.12\n  approach_time_s: 0.2\n  min_stroke_time_s: 0.1\n"
+      "pipeline:\n  commit_time_s: 0.12\n  approach_time_s: 0.6\n  min_stroke_time_s: 0.1\n"
       "  reach_fraction: 0.95\n  max_prediction_sigma_m: 0.05\n  trajectory_capacity: 1024\n";
   expectError(good + "  target: [0.8, 0.0]\n  pattern: drive\n", "target");
   expectError(good + "  target: [-0.8, 0.0]\n  pattern: lob\n", "pattern");
   expectError(good + "  target: [-0.8, 0.0]\n  pattern: drive\n  speed: 3\n", "speed");
+  expectError(good + "  target: [-0.8, 0.0]\n  pattern: drive\n  backswing_time_s: 0.7\n",
+              "backswing_time_s");
 }
 
-TEST(Pipeline, ShippedToleranceRefusesTheStrokeForLimitsAndStaysAtReady) {
-  Harness h(defaults());
+TEST(Pipeline, StrokeBeyondTheJointLimitsIsRefusedAndTheArmStaysAtReady) {
+  // The same ball with only 0.15 s for the whole stroke from rest: the
+  // accelerations it needs exceed the arm's limits.
+  PipelineConfig c = defaults();
+  c.approach_time_s = 0.15;
+  c.backswing_time_s = 0.0;
+  c.min_stroke_time_s = 0.1;
+  Harness h(c);
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);
   const auto trace = h.run(serve, 11);
   const std::vector<State> want{State::idle, State::tracking, State::idle};
@@ -126,14 +121,24 @@ TEST(Pipeline, ShippedToleranceRefusesTheStrokeForLimitsAndStaysAtReady) {
 }
 
 TEST(Pipeline, ServeGoesIdleTrackingStrikingRecoveringIdle) {
-  Harness h(defaults(), lenientModels());
+  Harness h(defaults());
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);
   const auto trace = h.run(serve, 11);
   const std::vector<State> want{State::idle, State::tracking, State::striking, State::recovering,
                                 State::idle};
   const auto& d = h.pipeline.lastStrokeDiagnostics();
-  EXPECT_EQ(trace.states, want) << kinematics::toString(h.pipeline.lastStrokeResult()) << ": "
-                                << d.position_error << " m, " << d.velocity_error << " m/s";
+  EXPECT_EQ(trace.states, want) << kinematics::toString(h.pipeline.lastStrokeResult()) << ": peak "
+                                << d.peak_velocity_ratio << " / " << d.peak_acceleration_ratio;
+  // Re-plans start from the executed plan's state: the reference the servo
+  // gets never jumps, one 3 ms step stays within the velocity limits (5 %
+  // for the linear interpolation between samples of different plans).
+  const auto& lim = arm().limits();
+  for (std::size_t k = 1; k < trace.references.size(); ++k)
+    for (int i = 0; i < 7; ++i)
+      ASSERT_LE(std::abs(trace.references[k][static_cast<std::size_t>(i)] -
+                         trace.references[k - 1][static_cast<std::size_t>(i)]),
+                1.05 * lim.max_velocity(i) * 0.003)
+          << "joint " << i + 1 << " at reference " << k;
   EXPECT_EQ(h.pipeline.counters().tracked, 1U);
   EXPECT_EQ(h.pipeline.counters().reachable, 1U);
   EXPECT_EQ(h.pipeline.counters().struck, 1U);
@@ -145,7 +150,7 @@ TEST(Pipeline, ServeGoesIdleTrackingStrikingRecoveringIdle) {
 
 TEST(Pipeline, ReplansOnNewObservationsUntilTheCommitTime) {
   const PipelineConfig c = defaults();
-  Harness h(c, lenientModels());
+  Harness h(c);
   const auto serve = testing::makeForehandServe(testing::models().ball, 5);
   const auto trace = h.run(serve, 13);
   // Several plans (one per accepted observation that kept the ball playable),
@@ -174,7 +179,7 @@ TEST(Pipeline, UnreachableBallLeavesTheArmAtReadyAndSaysWhy) {
 }
 
 TEST(Pipeline, ServoFaultStopsPlanningUntilCleared) {
-  Harness h(defaults(), lenientModels());
+  Harness h(defaults());
   h.pipeline.onServoFault();
   EXPECT_EQ(h.pipeline.state(), State::fault);
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);

@@ -32,25 +32,39 @@ struct RacketPath {
   }
 };
 
-// Tracks `path` with the CLIK at t_k = first + k * period (k = 0..count-1, in
-// the path's clock), appending (q_k, qd_k). qd_k is the CLIK command at t_k;
+// The whole racket path on the plan clock: one or two approach segments
+// (start -> [backswing ->] stroke) and the follow-through after T.
+struct StrokePath {
+  static constexpr int kMaxSegments = 3;
+  RacketPath segment[kMaxSegments];
+  double begin[kMaxSegments] = {0.0, 0.0, 0.0};
+  int count = 0;
+
+  void add(const RacketPath& path, double at) noexcept {
+    segment[count] = path;
+    begin[count] = at;
+    ++count;
+  }
+  // The segment active at t (the first before its start, the last after its
+  // end: held at rest there).
+  void sample(double t, ClikTarget& target) const noexcept {
+    int i = 0;
+    while (i + 1 < count && t >= begin[i + 1]) ++i;
+    segment[i].sample(t - begin[i], target);
+  }
+};
+
+// Tracks `path` with the CLIK at t_k = first + k * period (k = 0..count-1, on
+// the plan clock), appending (q_k, qd_k). qd_k is the CLIK command at t_k;
 // positions advance with the second-order Adams-Bashforth rule
 // q_k+1 = q_k + dt (3/2 qd_k - 1/2 qd_k-1): as accurate as a predictor-
 // corrector here for one CLIK evaluation per period, so the pose error stays
 // far below what the feedback would otherwise have to remove.
 Result trackPath(const ArmModel& model, const StrokeSettings& settings, StrokeWorkspace& ws,
-                 const RacketPath& path, const RacketPath* continuation, double first, int count,
-                 JointVector& q, JointVector& qd_prev, JointTrajectory& out, bool record) noexcept {
+                 const StrokePath& path, double first, int count, JointVector& q,
+                 JointVector& qd_prev, JointTrajectory& out, bool record) noexcept {
   const double dt = settings.clik.period;
   const JointLimits& lim = model.limits();
-  // The target after the end of this phase follows the next phase.
-  const auto path_or_next = [&](double t, ClikTarget& target) {
-    if (continuation != nullptr && t > path.position.duration()) {
-      continuation->sample(t - path.position.duration(), target);
-    } else {
-      path.sample(t, target);
-    }
-  };
   ClikTarget target;
   path.sample(first, target);
   for (int k = 0; k < count; ++k) {
@@ -83,7 +97,7 @@ Result trackPath(const ArmModel& model, const StrokeSettings& settings, StrokeWo
       }
     }
     q = (q + advance).cwiseMax(lim.lower).cwiseMin(lim.upper);
-    path_or_next(t + dt, target);
+    path.sample(t + dt, target);
     qd_prev = qd;
   }
   return Result::Ok;
@@ -91,48 +105,91 @@ Result trackPath(const ArmModel& model, const StrokeSettings& settings, StrokeWo
 
 bool finite(const StrokeRequest& r) {
   return std::isfinite(r.stroke_time) && r.position.allFinite() && r.euler_zyz.allFinite() &&
-         r.linear_velocity.allFinite() && r.angular_velocity.allFinite();
+         r.linear_velocity.allFinite() && r.angular_velocity.allFinite() &&
+         std::isfinite(r.backswing_time) &&
+         (!r.from_start_state || (r.start_position.allFinite() && r.start_velocity.allFinite()));
 }
 
 struct Approach {
-  RacketPath path;
-  RacketPath follow;  // the follow-through after T
+  StrokePath path;  // approach segments, then the follow-through from T
   Vector3 stroke_euler_rates;
   int steps = 0;  // N: samples 0..N, the last at T
 };
 
 Result buildApproach(const ArmModel& model, const StrokeSettings& settings,
-                     const StrokeRequest& request, Approach& approach) noexcept {
+                     const StrokeRequest& request, ClikWorkspace& scratch,
+                     Approach& approach) noexcept {
   if (!finite(request) || request.stroke_time < settings.min_stroke_time ||
-      request.stroke_time > settings.max_stroke_time) {
+      request.stroke_time > settings.max_stroke_time || request.backswing_time < 0.0) {
     return Result::InvalidRequest;
   }
-  const Transform ready = readyRacketPose(model);
-  Vector3 ready_euler;
-  // The ready orientation's Euler triple nearest the target's, so the Euler
-  // path takes the short way and never wraps by 2 pi.
-  geometry::zyzFromRotationNear(ready.linear(), request.euler_zyz, ready_euler);
+  if (request.from_start_state) {
+    const JointLimits& lim = model.limits();
+    for (int i = 0; i < kJointCount; ++i) {
+      if (request.start_position(i) < lim.lower(i) - 1e-9 ||
+          request.start_position(i) > lim.upper(i) + 1e-9 ||
+          std::abs(request.start_velocity(i)) > lim.max_velocity(i) * (1.0 + 1e-9)) {
+        return Result::InvalidRequest;
+      }
+    }
+  }
   if (geometry::zyzRatesFromAngularVelocity(request.euler_zyz, request.angular_velocity,
                                             approach.stroke_euler_rates) !=
       geometry::EulerStatus::Ok) {
     return Result::InvalidRequest;  // beta = 0 or pi: Euler rates undefined for this omega
   }
+  // The start pose and twist: FK of the start joint state.
+  const JointVector& q0 = request.from_start_state ? request.start_position : model.ready();
+  forwardKinematics(model, q0, scratch.fk);
+  const Transform start = scratch.fk.racket;
+  Vector3 start_velocity = Vector3::Zero();
+  Vector3 start_euler_rates = Vector3::Zero();
+  Vector3 start_euler;
+  // The start orientation's Euler triple nearest the target's, so the Euler
+  // path takes the short way and never wraps by 2 pi.
+  geometry::zyzFromRotationNear(start.linear(), request.euler_zyz, start_euler);
+  if (request.from_start_state) {
+    racketJacobianWorld(scratch.fk, scratch.jacobian);
+    const Twist twist = scratch.jacobian * request.start_velocity;
+    start_velocity = twist.head<3>();
+    // Near beta = 0 the least-squares rates (never NaN); the CLIK removes the rest.
+    (void)geometry::zyzRatesFromAngularVelocity(start_euler, twist.tail<3>(), start_euler_rates);
+  }
   const double t = request.stroke_time;
+  const double tau = request.backswing_time;
   const Vector3 zero = Vector3::Zero();
-  approach.path.position = Quintic<Vector3>(ready.translation(), zero, zero, request.position,
-                                            request.linear_velocity, zero, t);
-  approach.path.euler = Quintic<Vector3>(ready_euler, zero, zero, request.euler_zyz,
-                                         approach.stroke_euler_rates, zero, t);
+  const Vector3& ed = approach.stroke_euler_rates;
+  RacketPath path;
+  if (tau > 0.0 && t >= tau + settings.min_stroke_time) {
+    // Backswing: reach p_s - v_s tau / 2 at rest at T - tau, then swing.
+    const Vector3 back = request.position - 0.5 * tau * request.linear_velocity;
+    const Vector3 back_euler = request.euler_zyz - 0.5 * tau * ed;
+    path.position =
+        Quintic<Vector3>(start.translation(), start_velocity, zero, back, zero, zero, t - tau);
+    path.euler =
+        Quintic<Vector3>(start_euler, start_euler_rates, zero, back_euler, zero, zero, t - tau);
+    approach.path.add(path, 0.0);
+    path.position =
+        Quintic<Vector3>(back, zero, zero, request.position, request.linear_velocity, zero, tau);
+    path.euler = Quintic<Vector3>(back_euler, zero, zero, request.euler_zyz, ed, zero, tau);
+    approach.path.add(path, t - tau);
+  } else {
+    path.position = Quintic<Vector3>(start.translation(), start_velocity, zero, request.position,
+                                     request.linear_velocity, zero, t);
+    path.euler =
+        Quintic<Vector3>(start_euler, start_euler_rates, zero, request.euler_zyz, ed, zero, t);
+    approach.path.add(path, 0.0);
+  }
   approach.steps = static_cast<int>(std::ceil(t / settings.clik.period - 1e-9));
   // Follow-through: from the stroke state to rest at p_s + v_s t_f / 2 (and
   // the same for the Euler angles), a quintic with zero end velocity.
   const double tf = settings.follow_through_time;
-  approach.follow.position =
+  path.position =
       Quintic<Vector3>(request.position, request.linear_velocity, zero,
                        request.position + 0.5 * tf * request.linear_velocity, zero, zero, tf);
-  approach.follow.euler =
-      Quintic<Vector3>(request.euler_zyz, approach.stroke_euler_rates, zero,
-                       request.euler_zyz + 0.5 * tf * approach.stroke_euler_rates, zero, zero, tf);
+  path.euler = Quintic<Vector3>(request.euler_zyz, ed, zero, request.euler_zyz + 0.5 * tf * ed,
+                                zero, zero, tf);
+  approach.path.add(path, t);
   return Result::Ok;
 }
 
@@ -157,6 +214,26 @@ void measureStrokeState(const ArmModel& model, StrokeWorkspace& ws, const Stroke
 
 }  // namespace
 
+Matrix3 nearestFaceRotation(const Matrix3& wanted, const Matrix3& reference,
+                            bool allow_flip) noexcept {
+  // trace(reference^T wanted Rz(psi)) = (M00 + M11) cos psi + (M01 - M10) sin psi + M22
+  // is largest at psi = atan2(M01 - M10, M00 + M11); the angle follows from the trace.
+  const auto best = [&](const Matrix3& w, double& trace) {
+    const Matrix3 m = reference.transpose() * w;
+    const double psi = std::atan2(m(0, 1) - m(1, 0), m(0, 0) + m(1, 1));
+    const Matrix3 turned = w * Eigen::AngleAxisd(psi, Vector3::UnitZ()).toRotationMatrix();
+    trace = (reference.transpose() * turned).trace();
+    return turned;
+  };
+  double trace = 0.0;
+  const Matrix3 same_side = best(wanted, trace);
+  if (!allow_flip) return same_side;
+  double flipped_trace = 0.0;
+  const Matrix3 flipped =
+      best(wanted * Eigen::AngleAxisd(M_PI, Vector3::UnitX()).toRotationMatrix(), flipped_trace);
+  return flipped_trace > trace ? flipped : same_side;
+}
+
 Transform readyRacketPose(const ArmModel& model) noexcept {
   return racketPose(model, model.ready());
 }
@@ -164,7 +241,8 @@ Transform readyRacketPose(const ArmModel& model) noexcept {
 Result planApproach(const ArmModel& model, const StrokeSettings& settings, StrokeWorkspace& ws,
                     const StrokeRequest& request, JointTrajectory& out) noexcept {
   Approach approach;
-  if (const Result r = buildApproach(model, settings, request, approach); r != Result::Ok) {
+  if (const Result r = buildApproach(model, settings, request, ws.clik, approach);
+      r != Result::Ok) {
     return r;
   }
   const double dt = settings.clik.period;
@@ -172,11 +250,11 @@ Result planApproach(const ArmModel& model, const StrokeSettings& settings, Strok
   out.reset(first, dt);
   ws.diagnostics = StrokeDiagnostics{};
   ws.diagnostics.min_manipulability = 1e300;
-  JointVector q = model.ready();
-  JointVector qd_prev = JointVector::Zero();
+  JointVector q = request.from_start_state ? request.start_position : model.ready();
+  JointVector qd_prev = request.from_start_state ? request.start_velocity : JointVector::Zero();
   // Samples 0..N, the last one at t = T.
-  if (const Result r = trackPath(model, settings, ws, approach.path, &approach.follow, first,
-                                 approach.steps + 1, q, qd_prev, out, true);
+  if (const Result r = trackPath(model, settings, ws, approach.path, first, approach.steps + 1, q,
+                                 qd_prev, out, true);
       r != Result::Ok) {
     return r;
   }
@@ -210,10 +288,11 @@ Result planStroke(const ArmModel& model, const StrokeSettings& settings, StrokeW
   JointVector qd_prev = out.velocity(out.strike_index);
   {
     Approach approach;
-    buildApproach(model, settings, request, approach);  // valid: planApproach accepted it
+    // Valid: planApproach accepted it. Its FK scratch use does not matter here.
+    (void)buildApproach(model, settings, request, ws.clik, approach);
     const int steps = static_cast<int>(std::ceil(settings.follow_through_time / dt - 1e-9));
-    if (const Result r = trackPath(model, settings, ws, approach.follow, nullptr, dt, steps, q,
-                                   qd_prev, out, false);
+    if (const Result r = trackPath(model, settings, ws, approach.path, request.stroke_time + dt,
+                                   steps, q, qd_prev, out, false);
         r != Result::Ok) {
       return r;
     }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "tt/geometry/euler_zyz.hpp"
+
 namespace tt::pipeline {
 
 std::string_view toString(State s) noexcept {
@@ -43,12 +45,15 @@ Pipeline::Pipeline(const PipelineConfig& config, const PipelineModels& models,
                    const PlanReferenceSource& source, const Clock& clock)
     : config_(config),
       model_(model),
-      stroke_settings_(models.stroke_kinematics),
+      stroke_settings_(models.joint_stroke),
       estimator_(models.ball.model, models.ball.estimator),
       planner_(models.ball.model, models.ball.racket, models.strokes),
       mailbox_(mailbox),
       source_(source),
-      clock_(clock) {}
+      clock_(clock) {
+  ready_rotation_ = kinematics::readyRacketPose(model).linear();
+  (void)geometry::zyzFromRotation(ready_rotation_, ready_euler_);
+}
 
 void Pipeline::transition(State next) noexcept {
   if (next == state_) return;
@@ -90,6 +95,9 @@ void Pipeline::endTrack() noexcept {
 
 void Pipeline::holdReady(Nanos now) noexcept {
   if (!have_plan_) return;
+  // A plan the arm already follows is finished instead: it stays within the
+  // limits and ends at ready, where switching to ready mid-swing would jump.
+  if (state_ != State::fault && plan_start_ <= now + fromSeconds(config_.replan_delay_s)) return;
   PlannedStroke& slot = mailbox_.back();
   slot.trajectory.reset(0.0, 0.003);
   slot.id = 0;  // the reference source plays the ready posture
@@ -162,26 +170,47 @@ void Pipeline::plan(const estimation::Observation& obs, Nanos entered, Nanos est
     holdReady(estimated);
     return;
   }
-  // Once the arm moves, re-plans keep the start (the arm is on that path);
-  // before, the motion starts approach_time before the strike.
-  Nanos start = std::max(estimated, strike_at - fromSeconds(config_.approach_time_s));
-  if (have_plan_ && plan_start_ <= estimated) start = plan_start_;
+  kinematics::StrokeRequest sr;
+  sr.position = s.racket_position;
+  // Either rubber, any turn about the normal: the face nearest the ready one.
+  const kinematics::Matrix3 face =
+      kinematics::nearestFaceRotation(s.racket_rotation, ready_rotation_, true);
+  (void)geometry::zyzFromRotationNear(face, ready_euler_, sr.euler_zyz);
+  sr.linear_velocity = s.racket_velocity;
+  sr.angular_velocity = s.racket_angular_velocity;
+  sr.backswing_time = config_.backswing_time_s;
+  // Before the arm moves, the motion starts approach_time before the strike
+  // from rest at ready. Once it moves (or will have by the time a new plan
+  // reaches the servo), a re-plan starts from the executed plan's state at
+  // that time, so the reference stays continuous. Starts sit on the servo grid
+  // counted back from the strike, so one sample falls exactly on it.
+  const Nanos dt = fromSeconds(stroke_settings_.clik.period);
+  const Nanos earliest = estimated + fromSeconds(config_.replan_delay_s);
+  const bool moving = have_plan_ && executing_ != nullptr && plan_start_ <= earliest;
+  Nanos start =
+      moving ? earliest : std::max(earliest, strike_at - fromSeconds(config_.approach_time_s));
+  start = strike_at - ((strike_at - start) / dt) * dt;
   const double stroke_time = toSeconds(strike_at - start);
   if (stroke_time < config_.min_stroke_time_s) {
     skip(SkipReason::limits);
     return;
   }
-  kinematics::StrokeRequest sr;
   sr.stroke_time = stroke_time;
-  sr.position = s.racket_position;
-  sr.euler_zyz = s.racket_euler_zyz;
-  sr.linear_velocity = s.racket_velocity;
-  sr.angular_velocity = s.racket_angular_velocity;
+  if (moving) {
+    kinematics::JointVector q, qd;
+    executing_->trajectory.reference(toSeconds(start - executing_->start), q, qd);
+    sr.from_start_state = true;
+    sr.start_position = q;
+    sr.start_velocity = qd;
+  }
   PlannedStroke& slot = mailbox_.back();
   const kinematics::Result r =
-      kinematics::planStroke(model_, stroke_settings_, workspace_, sr, slot.trajectory);
+      kinematics::planJointStroke(model_, stroke_settings_, workspace_, sr, slot.trajectory);
   stroke_result_ = r;
   if (r != kinematics::Result::Ok) {
+    // While the arm moves the executed plan stays: it is within the limits and
+    // returns to ready, where a jump back to "hold ready" would not.
+    if (moving) return;
     skip(r == kinematics::Result::TargetNotReachedInTime ? SkipReason::limits
                                                          : SkipReason::plan_failed);
     holdReady(estimated);
@@ -193,6 +222,7 @@ void Pipeline::plan(const estimation::Observation& obs, Nanos entered, Nanos est
   slot.id = next_id_++;
   slot.published_at = published;
   slot.observed_at = obs.stamp;
+  executing_ = &slot;  // never the back slot again until the next publish
   mailbox_.publish();
   latency_.plan.add(published - estimated);
   ++counters_.plans;
@@ -249,8 +279,8 @@ void Pipeline::poll(Nanos now) noexcept {
 void Pipeline::onServoFault() noexcept {
   if (state_ == State::fault) return;
   ++counters_.faults;
-  holdReady(clock_.now());
   transition(State::fault);
+  holdReady(clock_.now());
 }
 
 void Pipeline::clearFault() noexcept {

@@ -10,6 +10,10 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   PipelineConfig c;
   c.commit_time_s = p.get<double>("commit_time_s", 0.0, 1.0);
   c.approach_time_s = p.get<double>("approach_time_s", 0.05, 2.0);
+  c.backswing_time_s = p.getOr<double>("backswing_time_s", 0.0, 0.0, 1.0);
+  if (c.backswing_time_s >= c.approach_time_s)
+    p.fail("backswing_time_s", "must be shorter than approach_time_s");
+  c.replan_delay_s = p.getOr<double>("replan_delay_s", 0.02, 0.0, 0.2);
   c.min_stroke_time_s = p.get<double>("min_stroke_time_s", 0.05, 1.0);
   if (c.min_stroke_time_s > c.approach_time_s)
     p.fail("min_stroke_time_s", "must not exceed approach_time_s");

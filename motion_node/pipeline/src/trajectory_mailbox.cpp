@@ -1,5 +1,7 @@
 #include "tt/pipeline/trajectory_mailbox.hpp"
 
+#include <algorithm>
+
 namespace tt::pipeline {
 
 TrajectoryMailbox::TrajectoryMailbox(std::size_t capacity)
@@ -31,9 +33,12 @@ bool PlanReferenceSource::sample(Nanos t, servo::JointVector& q) noexcept {
       taken_at_.store(at - lead_, std::memory_order_release);
       taken_id_.store(plan->id, std::memory_order_release);
     }
-    if (at >= plan->start && plan->trajectory.size() > 0) {
+    // Before its start a plan holds its first sample: the ready posture for a
+    // plan from rest, the executed plan's state for a re-plan (never a jump
+    // back to ready in mid-swing).
+    if (plan->trajectory.size() > 0) {
       kinematics::JointVector qd;
-      plan->trajectory.reference(toSeconds(at - plan->start), target, qd);
+      plan->trajectory.reference(std::max(0.0, toSeconds(at - plan->start)), target, qd);
     }
   }
   for (int i = 0; i < kinematics::kJointCount; ++i) q[static_cast<std::size_t>(i)] = target[i];

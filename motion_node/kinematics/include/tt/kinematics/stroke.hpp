@@ -1,11 +1,19 @@
-// Stroke planning (paper, section 4.4): from the ready posture at rest to the
-// stroke point at time T with a given racket pose, linear and angular velocity,
-// then a follow-through and the return to the ready posture.
+// Stroke planning (paper, section 4.4): from the start state (the ready
+// posture at rest, or any joint state the arm is in, e.g. sampled from the
+// plan being executed) to the stroke point at time T with a given racket pose,
+// linear and angular velocity, then a follow-through and the return to the
+// ready posture.
 //
 //  1. approach, t in [0, T]: quintic racket trajectory per axis of position and
 //     of the ZYZ Euler angles, with p, v, a given at both ends: at t = 0 the
-//     ready pose at rest (v = a = 0); at T the stroke pose, the stroke velocity,
-//     Euler rates T(euler)^-1 omega, and zero acceleration. It is tracked by
+//     start pose and twist (zero acceleration); at T the stroke pose, the
+//     stroke velocity, Euler rates T(euler)^-1 omega, and zero acceleration.
+//     With a backswing time tau (request.backswing_time > 0, T >= tau +
+//     min_stroke_time) the approach is two quintics: to the backswing pose
+//     p_s - v_s tau / 2 (Euler angles alike) at rest at T - tau, then the swing
+//     from rest to the stroke state, whose speed rises like a smoothstep
+//     (peak acceleration 1.5 |v_s| / tau). The swing then has tau to build the
+//     racket speed however far the stroke point is from the start. It is tracked by
 //     the CLIK (clik.hpp) at the servo period; the samples are aligned so one
 //     falls exactly on t = T (the first is at T - N * period, N = ceil(T / period)).
 //  2. follow-through, t in [T, T + t_f]: quintics from the stroke state to rest
@@ -30,6 +38,12 @@ struct StrokeRequest {
   Vector3 euler_zyz = Vector3::Zero();         ///< racket orientation at T (ZYZ), world, rad
   Vector3 linear_velocity = Vector3::Zero();   ///< racket velocity at T, world, m/s
   Vector3 angular_velocity = Vector3::Zero();  ///< racket angular velocity at T, world, rad/s
+  /// tau > 0: swing from rest at the backswing pose during the last tau (s).
+  double backswing_time = 0.0;
+  /// The joint state at t = 0; the ready posture at rest unless set.
+  bool from_start_state = false;
+  JointVector start_position = JointVector::Zero();
+  JointVector start_velocity = JointVector::Zero();
 };
 
 struct StrokeSettings {
@@ -77,6 +91,14 @@ Result planApproach(const ArmModel& model, const StrokeSettings& settings, Strok
 /// see ws.diagnostics), InvalidRequest, CapacityExceeded. Never allocates.
 Result planStroke(const ArmModel& model, const StrokeSettings& settings, StrokeWorkspace& ws,
                   const StrokeRequest& request, JointTrajectory& out) noexcept;
+
+/// The racket face is a disc with a rubber on each side: its turn about the
+/// normal, and which side meets the ball, leave the contact unchanged. Returns
+/// `wanted` turned about its z axis (and, with allow_flip, turned over: z ->
+/// -z) to the rotation nearest `reference` (smallest rotation angle), so a
+/// stroke asks the wrist for as little turning as possible.
+Matrix3 nearestFaceRotation(const Matrix3& wanted, const Matrix3& reference,
+                            bool allow_flip) noexcept;
 
 /// Racket pose of the ready posture (the start of every stroke).
 Transform readyRacketPose(const ArmModel& model) noexcept;

@@ -19,6 +19,7 @@
 #include "tt/core/time.hpp"
 #include "tt/estimation/ball_estimator.hpp"
 #include "tt/kinematics/arm_model.hpp"
+#include "tt/kinematics/joint_stroke.hpp"
 #include "tt/kinematics/stroke.hpp"
 #include "tt/pipeline/pipeline_config.hpp"
 #include "tt/pipeline/trajectory_mailbox.hpp"
@@ -59,7 +60,9 @@ struct PipelineLatency {
 struct PipelineModels {
   ball::BallConfig ball;
   strike::StrokeSettings strokes;
-  kinematics::StrokeSettings stroke_kinematics;
+  kinematics::StrokeSettings
+      stroke_kinematics;  ///< the Cartesian planner (not used by the pipeline)
+  kinematics::JointStrokeSettings joint_stroke;  ///< the stroke planner the pipeline uses
 };
 
 class Pipeline {
@@ -88,7 +91,7 @@ class Pipeline {
   [[nodiscard]] const estimation::BallEstimator& estimator() const noexcept { return estimator_; }
   /// The latest stroke planning result and its diagnostics (why limits failed a plan).
   [[nodiscard]] kinematics::Result lastStrokeResult() const noexcept { return stroke_result_; }
-  [[nodiscard]] const kinematics::StrokeDiagnostics& lastStrokeDiagnostics() const noexcept {
+  [[nodiscard]] const kinematics::JointStrokeDiagnostics& lastStrokeDiagnostics() const noexcept {
     return workspace_.diagnostics;
   }
 
@@ -101,10 +104,10 @@ class Pipeline {
 
   PipelineConfig config_;
   const kinematics::ArmModel& model_;
-  kinematics::StrokeSettings stroke_settings_;
+  kinematics::JointStrokeSettings stroke_settings_;
   estimation::BallEstimator estimator_;
   strike::ReturnPlanner planner_;
-  kinematics::StrokeWorkspace workspace_;
+  kinematics::JointStrokeWorkspace workspace_;
   TrajectoryMailbox& mailbox_;
   const PlanReferenceSource& source_;
   const Clock& clock_;
@@ -118,7 +121,10 @@ class Pipeline {
   Nanos track_epoch_ = -1;
   bool track_counted_ = false;
   bool track_reachable_ = false;
-  bool have_plan_ = false;  // a stroke plan (not "hold ready") is with the servo
+  bool have_plan_ = false;              // a stroke plan (not "hold ready") is with the servo
+  kinematics::Matrix3 ready_rotation_;  // racket at the ready posture
+  kinematics::Vector3 ready_euler_;
+  const PlannedStroke* executing_ = nullptr;  // the plan last published (read-only here)
   Nanos plan_start_ = 0;
   Nanos plan_strike_ = 0;
   Nanos plan_end_ = 0;

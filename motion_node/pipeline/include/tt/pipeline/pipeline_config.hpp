@@ -15,6 +15,12 @@ struct PipelineConfig {
   /// The stroke motion starts this long before the strike (s); before that the
   /// arm waits at the ready posture, so early re-plans are free.
   double approach_time_s = 0.45;
+  /// The swing from rest at the backswing pose lasts this long (s); the
+  /// approach before it brings the racket there (0: no backswing).
+  double backswing_time_s = 0.0;
+  /// A re-plan while the arm moves starts from the executed plan's state this
+  /// long after the estimate (s): after the planning time and the servo's lead.
+  double replan_delay_s = 0.02;
   /// Plans with less time than this before the strike are refused (s).
   double min_stroke_time_s = 0.1;
   /// Landing point (x, y) on the opponent's half (x < 0).

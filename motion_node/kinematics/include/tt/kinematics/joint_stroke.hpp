@@ -1,0 +1,71 @@
+// Stroke planning in joint space (what the pipeline plays): the racket state
+// at the strike is solved exactly, then joint quintics connect it.
+//
+//  1. the stroke joint state: q_s by the position IK (solvePose, from the
+//     ready posture, comfort in the null space) for the racket pose at T, and
+//     qd_s = W J^T (J W J^T)^-1 (v, omega), W = diag(max_velocity^2): the
+//     joint velocity with the smallest use of the speed limits that gives the
+//     racket twist (J q_s qd_s is the asked twist to rounding);
+//  2. with a backswing time tau (request.backswing_time, when T >= tau +
+//     min_backswing_lead): the start state -> the backswing posture
+//     q_b = q_s - qd_s tau / 2 at rest at T - tau -> the swing to (q_s, qd_s),
+//     whose joint speeds rise like a smoothstep (peak acceleration 1.5 |qd_s| /
+//     tau); without it one quintic from the start state to (q_s, qd_s);
+//  3. follow-through to rest at q_s + qd_s t_f / 2, then the return to ready.
+// Every sample is checked against the position, velocity and acceleration
+// limits; a plan that leaves them is TargetNotReachedInTime (the arm could
+// not make this stroke), with the worst joint in the diagnostics. Why joint
+// space: the Cartesian approach (stroke.hpp) tracks a racket path the limits
+// cut for the fast strokes the return planner asks for (docs/pipeline.md),
+// while here the racket state at T is exact whenever the plan is feasible.
+#pragma once
+
+#include "tt/kinematics/arm_model.hpp"
+#include "tt/kinematics/clik.hpp"
+#include "tt/kinematics/joint_trajectory.hpp"
+#include "tt/kinematics/result.hpp"
+#include "tt/kinematics/stroke.hpp"
+#include "tt/kinematics/types.hpp"
+
+namespace tt::kinematics {
+
+struct JointStrokeSettings {
+  ClikSettings clik;  ///< period and damping of the IK
+  PoseIkSettings ik;
+  double follow_through_time = 0.25;  ///< s
+  double min_return_time = 0.3;       ///< s
+  double return_time_margin = 1.15;   ///< factor on the limit-bound return duration
+  double min_stroke_time = 0.05;      ///< s, shorter requests are invalid
+  double max_stroke_time = 2.0;       ///< s
+  double min_backswing_lead = 0.08;   ///< s: less time to reach the backswing: no backswing
+  double limit_use = 1.0;             ///< fraction of the velocity/acceleration limits usable
+};
+
+struct JointStrokeDiagnostics {
+  JointVector stroke_position = JointVector::Zero();  ///< q_s
+  JointVector stroke_velocity = JointVector::Zero();  ///< qd_s
+  JointVector backswing = JointVector::Zero();        ///< q_b (q_s without a backswing)
+  bool used_backswing = false;
+  Result ik = Result::Ok;                ///< of the stroke pose IK
+  double position_error = 0.0;           ///< m, racket at T (FK of q_s) vs asked
+  double velocity_error = 0.0;           ///< m/s, J qd_s vs asked
+  double peak_velocity_ratio = 0.0;      ///< max |qd_i| / max_velocity_i over the plan
+  double peak_acceleration_ratio = 0.0;  ///< max |qdd_i| / max_acceleration_i
+  int worst_joint = -1;                  ///< the joint of the larger ratio (or of a position limit)
+  bool position_limit = false;           ///< a sample left the position limits
+};
+
+struct JointStrokeWorkspace {
+  ClikWorkspace clik;
+  JointStrokeDiagnostics diagnostics;
+};
+
+/// Plans start -> [backswing ->] stroke -> follow-through -> ready into `out`
+/// (reset first; the sample grid puts one sample exactly at T, as planStroke).
+/// Ok; TargetNotReachedInTime (IK failed or a limit is exceeded: the plan in
+/// `out` must not be played); InvalidRequest; CapacityExceeded. Never allocates.
+Result planJointStroke(const ArmModel& model, const JointStrokeSettings& settings,
+                       JointStrokeWorkspace& ws, const StrokeRequest& request,
+                       JointTrajectory& out) noexcept;
+
+}  // namespace tt::kinematics

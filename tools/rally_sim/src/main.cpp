@@ -1,0 +1,48 @@
+// tt_rally_sim: the fast closed-loop rally (tt::rally::RallySim), serve by
+// serve with progress, then world_sim's summary table of issue 7.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "tt/rally/rally.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Closed-loop rally in one process: serves, pipeline, servo, emulated drives"};
+  tt::rally::RallySettings settings;
+  settings.config_dir = TT_CONFIG_DIR;
+  int serves = 0;
+  int first = 0;
+  app.add_option("--config-dir", settings.config_dir, "folder of world.yaml, pipeline.yaml, ...");
+  app.add_option("--serves", serves, "serves to play (default: world.yaml's serves)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--first", first, "index of the first serve")->check(CLI::Range(0, 100000));
+  app.add_option("--noise-mm", settings.observation_noise_m, "observation noise, 1 sigma (m)")
+      ->transform([](std::string s) { return std::to_string(std::stod(s) * 1e-3); })
+      ->default_str("1.0");
+  app.add_option("--latency-ms", settings.vision_latency_s, "vision latency (capture to pipeline)")
+      ->transform([](std::string s) { return std::to_string(std::stod(s) * 1e-3); })
+      ->default_str("10");
+  app.add_option("--noise-seed", settings.noise_seed, "seed of the observation noise");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "log the pipeline's state transitions");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
+  try {
+    tt::rally::RallySim sim(settings);
+    if (serves == 0) serves = sim.world().serve_count;
+    std::vector<tt::world::ServeOutcome> outcomes;
+    for (int i = first; i < first + serves; ++i) {
+      const tt::rally::ServeRun run = sim.play(i);
+      std::printf("[%3d/%d] %s\n", i - first + 1, serves, tt::rally::describe(run).c_str());
+      std::fflush(stdout);
+      outcomes.push_back(run.outcome);
+    }
+    std::printf("\n%s", tt::world::formatSummary(tt::world::summarize(outcomes)).c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_rally_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
