@@ -50,6 +50,8 @@ TEST(VisionWorldCliTest, RunsTheServesAndWritesTheEpoch) {
   EXPECT_NE(r.output.find("world serves from " + w.dir.string() + " (1 serves"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("false observations 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("observations per serve (1 serves)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("serves without any: none"), std::string::npos) << r.output;
   const auto epoch = readLines(w.dir / "world_epoch_ns.txt");
   ASSERT_EQ(epoch.size(), 1U);
   EXPECT_NE(r.output.find("world t = 0 at capture-clock " + epoch[0] + " ns"), std::string::npos)

@@ -109,6 +109,11 @@ TEST(VisionWorldTest, ObservationsLieOnTheTrueBallAtTheirWorldTime) {
     worst = std::max(worst, e);
   }
   EXPECT_EQ(outside, 0);
+  // The summary's per-serve counts agree with this independent assignment.
+  ASSERT_EQ(r.per_serve.size(), 2U);
+  EXPECT_EQ(r.per_serve[0].observations, static_cast<std::uint64_t>(per_serve[0]));
+  EXPECT_EQ(r.per_serve[1].observations, static_cast<std::uint64_t>(per_serve[1]));
+  EXPECT_DOUBLE_EQ(r.per_serve[1].window.start_s, w.serves[1].launch.t);
   // The ball is in view for most of its ~0.8 s to the robot's end: > 60 frames each.
   EXPECT_GT(per_serve[0], 60);
   EXPECT_GT(per_serve[1], 60);

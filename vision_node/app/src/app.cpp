@@ -39,6 +39,31 @@ Distribution Distribution::of(std::vector<double> values) {
   return d;
 }
 
+namespace {
+
+// Observations per serve window (world time of the capture stamp); windows
+// are in launch order and do not overlap.
+std::vector<ServeCount> countPerServe(const std::vector<ServeWindow>& windows,
+                                      const std::vector<ObservedFrame>& observed, Nanos epoch) {
+  std::vector<ServeCount> counts;
+  counts.reserve(windows.size());
+  for (const ServeWindow& w : windows) {
+    counts.push_back({w, 0});
+  }
+  for (const ObservedFrame& o : observed) {
+    const double t = worldTimeOf(o.capture_time, epoch);
+    const auto it =
+        std::upper_bound(counts.begin(), counts.end(), t,
+                         [](double v, const ServeCount& c) { return v < c.window.start_s; });
+    if (it != counts.begin() && t <= (it - 1)->window.end_s) {
+      ++(it - 1)->observations;
+    }
+  }
+  return counts;
+}
+
+}  // namespace
+
 void writeObservationsCsv(const std::string& path,
                           const std::vector<wire::Observation>& observations,
                           std::optional<Nanos> world_epoch) {
@@ -162,8 +187,8 @@ RunReport runVision(const AppOptions& options) {
       if (keep_observations) {
         report.observations.push_back(observation);
       }
-      observed.push_back(
-          {pair.frame_id, Eigen::Vector3d(observation.position_m[0], observation.position_m[1],
+      observed.push_back({pair.frame_id, observation.capture_time,
+                          Eigen::Vector3d(observation.position_m[0], observation.position_m[1],
                                           observation.position_m[2])});
     }
     const double total_ms = 1e-6 * static_cast<double>(timing.total);
@@ -210,6 +235,9 @@ RunReport runVision(const AppOptions& options) {
   if (bundle.evaluate) {
     report.accuracy = bundle.evaluate(observed);
   }
+  if (report.world_epoch) {
+    report.per_serve = countPerServe(bundle.serve_windows, observed, *report.world_epoch);
+  }
   if (!options.observations_out.empty()) {
     writeObservationsCsv(options.observations_out, report.observations, report.world_epoch);
   }
@@ -227,6 +255,22 @@ void printReport(const RunReport& r, std::ostream& out) {
   if (r.world_epoch) {
     fmt::print(out, "  world t = 0 at capture-clock {} ns (in {})\n", *r.world_epoch,
                r.world_epoch_file);
+  }
+  if (!r.per_serve.empty()) {
+    std::vector<double> counts;
+    std::string unseen;
+    for (const ServeCount& c : r.per_serve) {
+      counts.push_back(static_cast<double>(c.observations));
+      if (c.observations == 0) {
+        unseen += fmt::format(" {}", c.window.serve);
+      }
+    }
+    const Distribution d = Distribution::of(counts);
+    fmt::print(out,
+               "  observations per serve ({} serves): min {:.0f} median {:.0f} max {:.0f}; "
+               "serves without any:{}\n",
+               d.count, *std::min_element(counts.begin(), counts.end()), d.p50, d.max,
+               unseen.empty() ? " none" : unseen);
   }
   if (r.source_error) {
     fmt::print(out, "  SOURCE ERROR: {}\n", r.error);

@@ -56,7 +56,8 @@ std::optional<Accuracy> score(const std::vector<synthetic_stereo::FrameTruth>& t
 // serve's truth.
 std::vector<synthetic_stereo::ScheduledPath> worldPaths(const AppOptions& options,
                                                         const ball::BallModel& model,
-                                                        double& duration, std::string& note) {
+                                                        double& duration, std::string& note,
+                                                        std::vector<ServeWindow>& windows) {
   namespace fs = std::filesystem;
   if (options.world_dir.empty()) {
     throw capture::SourceError("--source world needs --truth DIR (world_sim serve's output)");
@@ -76,6 +77,9 @@ std::vector<synthetic_stereo::ScheduledPath> worldPaths(const AppOptions& option
   synthetic_stereo::WorldServePaths world =
       synthetic_stereo::loadWorldServePaths(options.world_dir, model);
   duration = world.end_s;
+  for (const synthetic_stereo::WorldServe& serve : world.serves) {
+    windows.push_back({serve.index, serve.launch_s, serve.drawn_end_s});
+  }
   note = fmt::format(
       "world serves from {} ({} serves, world time 0 to {:.3f} s, truth matches the "
       "re-simulated flights within {:.1f} um)",
@@ -133,7 +137,7 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   std::vector<synthetic_stereo::ScheduledPath> paths;
   double duration = 0.0;
   if (options.source == "world") {
-    paths = worldPaths(options, ball.model, duration, bundle.note);
+    paths = worldPaths(options, ball.model, duration, bundle.note, bundle.serve_windows);
   } else {
     ball::ServeRange range = ball.serve;
     if (options.speed_min > 0.0) {

@@ -15,6 +15,7 @@ namespace tt::vision_app {
 
 struct ObservedFrame {
   std::uint64_t frame_id = 0;
+  Nanos capture_time = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
@@ -33,6 +34,9 @@ struct SourceBundle {
   std::function<Nanos()> start_world_clock;
   /// Where the world epoch goes (world source).
   std::string world_epoch_file;
+  /// World source: each serve's index and the world-time window its ball is
+  /// drawn in, for the per-serve observation counts.
+  std::vector<ServeWindow> serve_windows;
   /// Appended to the source's description in the report.
   std::string note;
 };

@@ -71,6 +71,20 @@ struct Accuracy {
   std::uint64_t detected = 0;
 };
 
+/// A serve of the world source: its ball is drawn in [start_s, end_s] of
+/// world time.
+struct ServeWindow {
+  int serve = 0;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+/// Observations per serve of the world source.
+struct ServeCount {
+  ServeWindow window;
+  std::uint64_t observations = 0;
+};
+
 struct RunReport {
   std::string source;
   capture::PairingStats pairing;
@@ -88,6 +102,7 @@ struct RunReport {
   /// --source world: capture-clock instant of world t = 0 and where it was written.
   std::optional<Nanos> world_epoch;
   std::string world_epoch_file;
+  std::vector<ServeCount> per_serve;  ///< world source, in launch order
   /// With keep_observations / observations_out: every observation, in order.
   std::vector<wire::Observation> observations;
   double wall_s = 0.0;
