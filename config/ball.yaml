@@ -25,11 +25,11 @@ bounce:
     # section 5); b = 0. tools/fit_ball refits these to recorded flights.
     k: [0.68, 0.72, -0.88]
     b: [0.0, 0.0, 0.0]
-    # Spin given by the bounce's friction impulse (hollow sphere: dw = -3/(2r)
-    # n x dv_t), scaled: 0 leaves the spin unchanged (the paper), 1 is the
-    # impulse's own. Real balls leave the table rolling forward (MPI flights:
-    # tools/eval_prediction fits 0.7-1.0), but the paper's model is kept here.
-    spin_gain: 0.0
+    # Optional spin_gain (default 0): the spin given by the bounce's friction
+    # impulse (hollow sphere: dw = -3/(2r) n x dv_t), scaled: 0 leaves the
+    # spin unchanged (the paper), 1 is the impulse's own. Real balls leave
+    # the table rolling forward (tools/eval_prediction fits 0.74 on the MPI
+    # flights); the paper's model is kept here.
   spin:
     restitution: 0.88
     # ball on table (Nakashima et al., 2010: mu about 0.25).
@@ -72,11 +72,14 @@ estimator:
   measurement_sigma_m: 0.005
   # White acceleration noise density covering unmodelled drag/spin variation.
   # Suited to the simulator, whose model is exact; the real MPI flights need
-  # more (tt::ball_fit::realFlightSettings: 0.8 and 0.15, chosen on their
-  # fit split, docs/benchmarks/ball.md).
+  # more (tt::ball_fit::realFlightSettings: 0.8, 0.15 and a 4 mm contact
+  # height sigma, chosen on their fit split, docs/benchmarks/ball.md).
   accel_noise: 0.3
   # Added to the velocity covariance at each bounce (bounce model spread).
   bounce_velocity_sigma: 0.25
+  # Optional bounce_height_sigma_m (default 0): uncertainty of the height
+  # where the ball turns at a bounce. 0 suits the simulator, whose contact
+  # is exact; real balls deform (the real-flight settings use 0.004).
   # Mahalanobis gate of one observation, chi^2 with 3 dof at 99.9 %.
   gate_chi2: 16.27
   # This many rejected observations in a row restart the track.

@@ -9,6 +9,7 @@
 #include "tt/ball/config.hpp"
 #include "tt/ball/serve.hpp"
 #include "tt/estimation/ball_estimator.hpp"
+#include "tt/estimation/linearization.hpp"
 
 namespace tb = tt::ball;
 namespace te = tt::estimation;
@@ -44,6 +45,76 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
+
+// The state 9-vector (position, velocity, spin) after flying to t through bounces.
+te::Vec9 flownTo(const tb::BallModel& m, tb::BallState s, double t) {
+  tb::FlyOptions opt;
+  opt.t_end = t;
+  opt.check_net = false;
+  while (tb::flyToNextEvent(m, s, opt) == tb::FlightEvent::kTableBounce) {
+  }
+  te::Vec9 x;
+  x << s.position, s.velocity, s.spin;
+  return x;
+}
+
+TEST(BallLinearization, SaltationAndContactHeightMatchFiniteDifferences) {
+  // Independent check of the bounce linearisation: perturb the state 2 ms
+  // before the bounce (and, separately, the contact height), fly both
+  // through it and compare the change 1 ms after the contact with the
+  // flight transitions and the saltation matrix.
+  tb::BallModel m = defaults().model;
+  m.flight.magnus_km = 0.0015;
+  m.bounce.linear.spin_gain = 0.74;
+  tb::BallState start;
+  start.position = Vec3(0.3, 0.1, 0.25);
+  start.velocity = Vec3(3.4, 0.1, -2.0);
+  start.spin = Vec3(5, 30, -8);
+  tb::BallState before = start;
+  tb::FlyOptions no_bounce;
+  no_bounce.t_end = 1.0;
+  no_bounce.apply_bounce = false;
+  no_bounce.check_net = false;
+  ASSERT_EQ(tb::flyToNextEvent(m, before, no_bounce), tb::FlightEvent::kTableBounce);
+  const double t_contact = before.t;
+  tb::BallState pre = start;
+  no_bounce.t_end = t_contact - 2e-3;
+  ASSERT_EQ(tb::flyToNextEvent(m, pre, no_bounce), tb::FlightEvent::kTimeLimit);
+  tb::BallState after = before;
+  m.bounce.apply(after, m.table.ball_radius);
+  const te::Mat9 salt = te::bounceSaltation(m, before, after);
+  const te::Mat9 into =
+      te::flightTransition(m.flight, 0.5 * (pre.velocity + before.velocity), pre.spin, 2e-3);
+  const te::Mat9 out = te::flightTransition(m.flight, after.velocity, after.spin, 1e-3);
+  const double t_end = t_contact + 1e-3;
+  const te::Vec9 nominal = flownTo(m, pre, t_end);
+  for (int k = 0; k < te::kStateSize; ++k) {
+    tb::BallState p = pre;
+    const double step = k < 6 ? 1e-6 : 1e-3;
+    if (k < 3) {
+      p.position[k] += step;
+    } else if (k < 6) {
+      p.velocity[k - 3] += step;
+    } else {
+      p.spin[k - 6] += step;
+    }
+    const te::Vec9 moved = (flownTo(m, p, t_end) - nominal) / step;
+    const te::Vec9 want = out * salt * into.col(k);
+    EXPECT_LT((moved - want).norm(), 1e-3 * std::max(1.0, want.norm()))
+        << "column " << k << "\nmoved " << moved.transpose() << "\nwant  " << want.transpose();
+  }
+  // A table (or turning point) higher by h is the ball lower by h.
+  const double h = 1e-6;
+  tb::BallState low = pre;
+  low.position.z() -= h;
+  te::Vec9 moved = flownTo(m, low, t_end);
+  moved[2] += h;
+  moved = (moved - nominal) / h;
+  const te::Vec9 want = out * te::bounceHeightSensitivity(salt);
+  EXPECT_LT((moved - want).norm(), 1e-3 * want.norm())
+      << "moved " << moved.transpose() << "\nwant  " << want.transpose();
+  EXPECT_GT(want[2], 0.0);  // a higher contact sends the ball up earlier
+}
 
 TEST(BallEstimator, StrokePointFromNoisyObservationsWithOutliersAndDrops) {
   const tb::BallConfig c = defaults();

@@ -85,6 +85,7 @@ BallConfig readBallConfig(const Reader& root) {
   e.measurement_sigma_m = est.get<double>("measurement_sigma_m", 1e-5, 0.1);
   e.accel_noise = est.get<double>("accel_noise", 0.0, 100.0);
   e.bounce_velocity_sigma = est.get<double>("bounce_velocity_sigma", 0.0, 5.0);
+  e.bounce_height_sigma_m = est.getOr<double>("bounce_height_sigma_m", 0.0, 0.0, 0.05);
   e.gate_chi2 = est.get<double>("gate_chi2", 1.0, 1000.0);
   e.max_consecutive_rejections = est.get<int>("max_consecutive_rejections", 1, 100);
   e.init_velocity_sigma = est.get<double>("init_velocity_sigma", 0.01, 100.0);

@@ -87,6 +87,12 @@ void BallEstimator::propagate(double t) noexcept {
       p = salt * p * salt.transpose();
       const double bv = settings_.bounce_velocity_sigma;
       p.block<3, 3>(3, 3) += bv * bv * Eigen::Matrix3d::Identity();
+      // Where the deformed ball turns is known to bounce_height_sigma_m only.
+      const double bh = settings_.bounce_height_sigma_m;
+      if (bh > 0.0) {
+        const Vec9 u = bounceHeightSensitivity(salt);
+        p += (bh * bh) * (u * u.transpose());
+      }
       ++estimate_.bounces;
       if (s.position.x() > 0.0) {
         ++estimate_.robot_bounces;

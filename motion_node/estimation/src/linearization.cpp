@@ -54,6 +54,12 @@ Mat9 bounceSaltation(const ball::BallModel& model, const ball::BallState& before
   return s;
 }
 
+Vec9 bounceHeightSensitivity(const Mat9& saltation) noexcept {
+  Vec9 u = -saltation.col(2);
+  u[2] += 1.0;
+  return u;
+}
+
 Mat9 processNoise(double q, double q_spin, double dt) noexcept {
   const double q2 = q * q;
   const Eigen::Matrix3d i3 = Eigen::Matrix3d::Identity();

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   bool magnus = true;
   bool spin_gain = true;
   double bounce_sigma = -1.0;
+  double bounce_height_sigma = -1.0;
   bool config_settings = false;
   double sigma = 0.0;
   double accel_noise = -1.0;
@@ -112,6 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--accel-noise", accel_noise, "override the estimator's process noise");
   app.add_option("--bounce-sigma", bounce_sigma,
                  "override the estimator's bounce_velocity_sigma (m/s)");
+  app.add_option("--bounce-height-sigma", bounce_height_sigma,
+                 "override the estimator's bounce_height_sigma_m (m)");
   app.add_option("--plot", png, "write a PNG of error vs lead time here");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -127,6 +130,9 @@ int main(int argc, char** argv) {
     }
     if (bounce_sigma >= 0.0) {
       cfg.estimator.bounce_velocity_sigma = bounce_sigma;
+    }
+    if (bounce_height_sigma >= 0.0) {
+      cfg.estimator.bounce_height_sigma_m = bounce_height_sigma;
     }
     const auto flights = tt::ball_fit::loadMpiDataset(data_dir);
     std::vector<const tt::ball_fit::Flight*> fit_set;
@@ -149,9 +155,11 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("fitting the model on %zu flights (even indices)...\n", fit_set.size());
-    std::printf("estimator: sigma %.4f m, accel noise %.3f, bounce sigma %.3f m/s\n",
-                cfg.estimator.measurement_sigma_m, cfg.estimator.accel_noise,
-                cfg.estimator.bounce_velocity_sigma);
+    std::printf(
+        "estimator: sigma %.4f m, accel noise %.3f, bounce sigma %.3f m/s, bounce height sigma "
+        "%.4f m\n",
+        cfg.estimator.measurement_sigma_m, cfg.estimator.accel_noise,
+        cfg.estimator.bounce_velocity_sigma, cfg.estimator.bounce_height_sigma_m);
     tt::ball::BallModel start = cfg.model;
     start.bounce.kind =
         bounce == "spin" ? tt::ball::BounceKind::kSpin : tt::ball::BounceKind::kLinear;

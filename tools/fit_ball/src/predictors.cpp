@@ -7,6 +7,7 @@ namespace tt::ball_fit {
 ball::EstimatorSettings realFlightSettings(ball::EstimatorSettings base) {
   base.accel_noise = 0.8;
   base.bounce_velocity_sigma = 0.15;
+  base.bounce_height_sigma_m = 0.004;
   return base;
 }
 

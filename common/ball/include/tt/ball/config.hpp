@@ -20,12 +20,16 @@ struct EstimatorSettings {
   double measurement_sigma_m = 0.005;   ///< position noise of one observation
   double accel_noise = 2.0;             ///< process noise, m/s^2 / sqrt(Hz)
   double bounce_velocity_sigma = 0.15;  ///< velocity uncertainty added at a bounce, m/s
-  double gate_chi2 = 16.27;             ///< innovation gate (3 dof, 99.9 %)
-  int max_consecutive_rejections = 3;   ///< then restart the track
-  double init_velocity_sigma = 3.0;     ///< m/s, at track start
-  double init_spin_sigma = 100.0;       ///< rad/s, spin prior at track start (mean 0)
-  double spin_noise = 5.0;              ///< spin random walk, rad/s / sqrt(s)
-  double max_gap_s = 0.1;               ///< restart when observations stop longer
+  /// Uncertainty of the height at which the ball's centre turns at a bounce
+  /// (ball and table deform), m: spreads the post-bounce state along the
+  /// direction a shifted contact moves it. 0: the contact is exact.
+  double bounce_height_sigma_m = 0.0;
+  double gate_chi2 = 16.27;            ///< innovation gate (3 dof, 99.9 %)
+  int max_consecutive_rejections = 3;  ///< then restart the track
+  double init_velocity_sigma = 3.0;    ///< m/s, at track start
+  double init_spin_sigma = 100.0;      ///< rad/s, spin prior at track start (mean 0)
+  double spin_noise = 5.0;             ///< spin random walk, rad/s / sqrt(s)
+  double max_gap_s = 0.1;              ///< restart when observations stop longer
   double stroke_plane_x = 1.25;
   double prediction_horizon_s = 2.0;
 };

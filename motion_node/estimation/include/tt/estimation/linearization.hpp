@@ -23,6 +23,12 @@ using Vec9 = Eigen::Matrix<double, kStateSize, 1>;
 [[nodiscard]] Mat9 bounceSaltation(const ball::BallModel& model, const ball::BallState& before,
                                    const ball::BallState& after) noexcept;
 
+/// Change of the state just after a bounce per metre of contact height
+/// (the table, or the height where the deformed ball turns, higher by dh is
+/// the ball lower by dh at the guard): -(S - I) e_z for the bounce's
+/// saltation matrix S.
+[[nodiscard]] Vec9 bounceHeightSensitivity(const Mat9& saltation) noexcept;
+
 /// White-acceleration process noise over dt for a noise density q
 /// (m/s^2/sqrt(Hz)), plus a spin random walk of density q_spin (rad/s/sqrt(s)).
 [[nodiscard]] Mat9 processNoise(double q, double q_spin, double dt) noexcept;

@@ -63,11 +63,13 @@ namespace tt::ball_fit {
 
 /// Estimator settings for recorded real flights: `base` (config/ball.yaml,
 /// suited to the simulator, whose model is exact) with more process noise
-/// and a tighter bounce prior. Real flights differ from the fitted model
-/// (drag and spin vary per ball) while the fitted bounce is better than the
-/// config's guess. Chosen on the fit split of the MPI flights (a grid of
-/// accel_noise 0.5-1.2 and bounce_velocity_sigma 0.1-0.25 scored against the
-/// issue's goals; docs/benchmarks/ball.md), never on the held-out flights.
+/// and a tighter bounce prior, and an uncertain contact height. Real flights
+/// differ from the fitted model (drag and spin vary per ball), the fitted
+/// bounce is better than the config's guess, and a real ball deforms by a
+/// few mm at the bounce. Chosen on the fit split of the MPI flights (a grid
+/// of accel_noise 0.5-1.2 and bounce_velocity_sigma 0.1-0.25, then
+/// bounce_height_sigma_m 0-8 mm, scored against the goals;
+/// docs/benchmarks/ball.md), never on the held-out flights.
 ball::EstimatorSettings realFlightSettings(ball::EstimatorSettings base);
 
 /// Our estimator (tt::estimation::BallEstimator) fed observation by
