@@ -225,6 +225,21 @@ TEST(VisionWorldTest, BadTruthIsAClearErrorNamingTheFile) {
   }
 }
 
+TEST(VisionWorldTest, DurationAlsoCutsTheSyntheticSource) {
+  AppOptions o;
+  o.config_dir = TT_CONFIG_DIR;
+  o.serves = 1;
+  o.quiet = true;
+  o.publish = false;
+  o.realtime = false;
+  o.duration_s = 0.5;
+  const RunReport r = runVision(o);
+  ASSERT_FALSE(r.source_error) << r.error;
+  EXPECT_EQ(r.pairing.pairs, 62U);  // floor(0.5 * 125)
+  EXPECT_FALSE(r.world_epoch.has_value());
+  EXPECT_TRUE(r.per_serve.empty());
+}
+
 TEST(WorldEpochTest, RoundTripAndMalformedFiles) {
   const fs::path dir = fs::path(TT_BINARY_DIR) / "vision_world_test" / "epoch";
   fs::create_directories(dir);
