@@ -96,9 +96,16 @@ Result planJointStroke(const ArmModel& model, const JointStrokeSettings& setting
   twist.head<3>() = request.linear_velocity;
   twist.tail<3>() = request.angular_velocity;
   const JointVector w = lim.max_velocity.cwiseAbs2();
-  const Eigen::Matrix<double, kJointCount, 6> wjt = w.asDiagonal() * J.transpose();
-  const Eigen::Matrix<double, 6, 6> jwjt = J * wjt;
-  const JointVector qds = wjt * jwjt.ldlt().solve(twist);
+  JointVector qds;
+  if (settings.free_angular_velocity) {
+    const Eigen::Matrix<double, kJointCount, 3> wjt = w.asDiagonal() * J.topRows<3>().transpose();
+    const Eigen::Matrix3d jwjt = J.topRows<3>() * wjt;
+    qds = wjt * jwjt.ldlt().solve(request.linear_velocity);
+  } else {
+    const Eigen::Matrix<double, kJointCount, 6> wjt = w.asDiagonal() * J.transpose();
+    const Eigen::Matrix<double, 6, 6> jwjt = J * wjt;
+    qds = wjt * jwjt.ldlt().solve(twist);
+  }
   d.stroke_velocity = qds;
   d.position_error = (ws.clik.fk.racket.translation() - request.position).norm();
   d.velocity_error = (J * qds - twist).head<3>().norm();

@@ -5,7 +5,8 @@
 //     ready posture, comfort in the null space) for the racket pose at T, and
 //     qd_s = W J^T (J W J^T)^-1 (v, omega), W = diag(max_velocity^2): the
 //     joint velocity with the smallest use of the speed limits that gives the
-//     racket twist (J q_s qd_s is the asked twist to rounding);
+//     racket twist (J q_s qd_s is the asked twist to rounding); with
+//     free_angular_velocity only the linear rows of J and v;
 //  2. with a backswing time tau (request.backswing_time, when T >= tau +
 //     min_backswing_lead): the start state -> the backswing posture
 //     q_b = q_s - qd_s tau / 2 at rest at T - tau -> the swing to (q_s, qd_s),
@@ -39,6 +40,11 @@ struct JointStrokeSettings {
   double max_stroke_time = 2.0;       ///< s
   double min_backswing_lead = 0.08;   ///< s: less time to reach the backswing: no backswing
   double limit_use = 1.0;             ///< fraction of the velocity/acceleration limits usable
+  /// Leave the racket's angular velocity at T free (qd_s then meets only the
+  /// linear velocity, with far smaller wrist speeds): the rebound depends on
+  /// the face's velocity at the contact point, which a few rad/s change by
+  /// only omega x r, a few cm/s for r of a few mm from the face centre.
+  bool free_angular_velocity = true;
 };
 
 struct JointStrokeDiagnostics {
