@@ -63,6 +63,19 @@ TEST(WorldPathsTest, PathsFollowTheTruthOnTheWorldClock) {
   EXPECT_GT(compared, 3U * 500U);
 }
 
+TEST(WorldPathsTest, TwentyServesOfTheMainJobAllLoad) {
+  // config/world.yaml as the main job runs it (its first 20 serves, 3 s apart); some
+  // truth ends at the floor before the 1.2 s, which must match too.
+  const auto w = writeWorldTruth("twenty", 20, 3.0);
+  const WorldServePaths paths = loadWorldServePaths(w.dir.string(), w.config.ball.model);
+  EXPECT_EQ(paths.serves.size(), 20U);
+  EXPECT_EQ(paths.paths.size(), 20U);
+  EXPECT_LT(paths.max_truth_deviation_m, 2e-6);
+  for (std::size_t i = 0; i < paths.serves.size(); ++i) {
+    EXPECT_GT(paths.serves[i].drawn_end_s - paths.serves[i].launch_s, 0.5) << "serve " << i;
+  }
+}
+
 TEST(WorldPathsTest, BounceIsAnExactCornerAndTheDrawnPathEndsAtTheRobot) {
   const auto w = writeWorldTruth("bounce", 2);
   const WorldServePaths paths = loadWorldServePaths(w.dir.string(), w.config.ball.model);

@@ -130,7 +130,9 @@ WorldServePaths loadWorldServePaths(const std::string& dir, const ball::BallMode
     for (const std::size_t i : mine) {
       const ball::BallState& t = truth[i].sample.state;
       Eigen::Vector3d p;
-      if (!full.positionAt(t.t, p)) {
+      // A last sample just before the floor may sit an ulp past our last one.
+      const double at = t.t > full.endTime() && t.t < full.endTime() + 1e-9 ? full.endTime() : t.t;
+      if (!full.positionAt(at, p)) {
         throw WorldTruthError(fmt::format(
             "{}:{}: serve {} at {} s: the flight re-simulated from {} ends at {} s (net or floor)",
             truth_path, lineOf(truth_lines, i), serve.index, t.t, serves_path, full.endTime()));
