@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tt/kinematics/clik.hpp"
+#include "tt/kinematics/joint_stroke.hpp"
 #include "tt/kinematics/stroke.hpp"
 #include "tt/testing/alloc_counter.hpp"
 
@@ -28,8 +29,16 @@ TEST(NoAllocation, ClikStepStrokePlanAndReference) {
   target.rotation = ready.linear();
   JointVector qd;
   JointVector q;
+  JointStrokeWorkspace joint_ws;
+  JointTrajectory joint_traj(2000);
+  StrokeRequest push = request;
+  push.backswing_time = 0.2;
+  push.from_start_state = true;
+  push.start_position = model.ready();
+  push.start_velocity = JointVector::Constant(0.1);
 
   tt::testing::AllocationScope scope;
+  (void)planJointStroke(model, JointStrokeSettings{}, joint_ws, push, joint_traj);
   const Result step =
       clikStep(model, settings.clik, ws.clik, target, model.ready(), JointVector::Zero(), qd);
   const Result plan = planStroke(model, settings, ws, request, traj);
@@ -41,6 +50,7 @@ TEST(NoAllocation, ClikStepStrokePlanAndReference) {
       solvePose(model, settings.clik, PoseIkSettings{}, ws.clik,
                 racketPose(model, traj.position(traj.strike_index)), model.ready(), q);
   EXPECT_EQ(scope.count(), 0U);
+  EXPECT_GT(joint_traj.size(), 100U);
   EXPECT_NE(step, Result::InvalidRequest);
   EXPECT_EQ(plan, Result::Ok);
   EXPECT_EQ(ik, Result::Ok);

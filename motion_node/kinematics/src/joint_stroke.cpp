@@ -37,7 +37,9 @@ struct Segments {
     int i = 0;
     while (i + 1 < count && t >= begin[i + 1]) ++i;
     segment[i].evaluate(t - begin[i], p, v, a);
-    if (t < begin[0] || t > end()) {
+    // Held before the start and after the end (a rounding of the grid, e.g.
+    // the first sample at -1e-17, is not "before").
+    if (t < begin[0] - 1e-9 || t > end() + 1e-9) {
       v.setZero();
       a.setZero();
     }
