@@ -7,8 +7,9 @@ pipeline:
   # waits at the ready posture and every re-plan starts from rest there.
   approach_time_s: 0.6
   # The last backswing_time_s of the approach is the swing from rest at the
-  # backswing pose p_s - v_s * backswing_time_s / 2 (docs/pipeline.md): the
-  # racket speed at contact then needs no more than this to build up.
+  # backswing posture q_s - qd_s * backswing_time_s / 2 (q_s, qd_s the stroke
+  # joint state; docs/pipeline.md): the racket speed at contact has this long
+  # to build up, wherever the stroke point is.
   backswing_time_s: 0.3
   # Re-plans while the arm moves start from the executed plan's state this
   # long after the estimate (s): no later than the servo's lead (3 cycles =
@@ -18,7 +19,10 @@ pipeline:
   min_stroke_time_s: 0.1
   # Landing point (x, y) on the opponent's half, world frame (m).
   target: [-0.8, 0.0]
-  # push_block | chop | loop | drive | smash (config/strokes.yaml).
+  # push_block | chop | loop | drive | smash (config/strokes.yaml). The push
+  # (about 1.8 m/s racket speed) is what this arm can make over its forehand
+  # region; drive and faster patterns exceed the joint speed limits at most
+  # stroke points (docs/pipeline.md).
   pattern: push_block
   # Stroke points beyond this fraction of the arm's reach from the shoulder
   # are refused before IK ("not reachable").
