@@ -36,6 +36,10 @@ servo:
   tpdo_wait_us: 1500
   # A drive whose TPDO is missing in this many consecutive cycles stops the arm.
   tpdo_missing_cycles: 1
+  # Measure the cycle's CPU time every this many cycles (optional, default 1):
+  # each measurement reads the clock twice more, a system call under
+  # user-mode Linux (the vcan test uses 16).
+  cycle_time_every_cycles: 1
   following_error_limit_rad: 0.1  # |actual - commanded| that stops the arm
   # Stop on a drive problem (TPDO, heartbeat, EMCY, fault, following error):
   # quick_stop = controlword quick stop (the drives decelerate themselves);

@@ -5,7 +5,14 @@
 # (DESIGN.md section 9). The guest's root is the host file system (hostfs),
 # so binaries and files of the work tree are used in place.
 #
-#   scripts/uml_run.sh [--timeout SECONDS] [--mem SIZE] [--] COMMAND [ARGS...]
+#   scripts/uml_run.sh [--timeout SECONDS] [--mem SIZE] [--realtime] [--] COMMAND [ARGS...]
+#
+# --realtime pins the guest to one host CPU and runs it at SCHED_FIFO 10
+# (when permitted; otherwise it says so and runs normally). UML passes every
+# guest system call through ptrace between two host processes: pinned, and
+# ahead of the host's ordinary tasks, a call costs about 60-80 us on a loaded
+# 2-core host instead of 150-250 us (docs/can.md), which is what lets a 3 ms
+# servo cycle run in the guest.
 #
 # Exit status: the command's status; 77 (ctest's "skipped") when user-mode
 # Linux or its CAN modules are not installed; 124 when the guest did not
@@ -14,12 +21,14 @@ set -uo pipefail
 
 timeout_s=120
 mem=512M
+realtime=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --timeout) timeout_s=${2:?--timeout needs seconds}; shift 2 ;;
     --mem) mem=${2:?--mem needs a size such as 512M}; shift 2 ;;
+    --realtime) realtime=1; shift ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     -*) echo "uml_run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) break ;;
   esac
@@ -84,10 +93,26 @@ poweroff -f
 INIT
 chmod +x "$work/init.sh"
 
+# The host-side prefix for --realtime: the last online CPU, SCHED_FIFO 10.
+prefix=""
+if [ $realtime = 1 ]; then
+  cpu=$(($(nproc) - 1))
+  if command -v taskset >/dev/null && taskset -c "$cpu" true 2>/dev/null; then
+    prefix="taskset -c $cpu"
+  else
+    echo "uml_run.sh: note: --realtime could not pin to CPU $cpu (taskset); not pinned" >&2
+  fi
+  if command -v chrt >/dev/null && chrt -f 10 true 2>/dev/null; then
+    prefix="$prefix chrt -f 10"
+  else
+    echo "uml_run.sh: note: --realtime without SCHED_FIFO (needs CAP_SYS_NICE); normal priority" >&2
+  fi
+fi
+
 start=$(date +%s.%N)
 # UML puts its guest memory in TMPDIR; the console goes to a log so the
 # command's own output is printed cleanly afterwards.
-TMPDIR="$work" timeout -k 5 "$timeout_s" "$uml" mem="$mem" root=/dev/root rootfstype=hostfs \
+TMPDIR="$work" $prefix timeout -k 5 "$timeout_s" "$uml" mem="$mem" root=/dev/root rootfstype=hostfs \
   rootflags=/ rw quiet init="$work/init.sh" con=null con0=null,fd:1 \
   >"$work/console" 2>&1 </dev/null
 uml_rc=$?

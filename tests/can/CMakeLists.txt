@@ -14,10 +14,14 @@ endif()
 # motion_node and drive_emulator on vcan0 inside user-mode Linux (skips when
 # UML is absent; needs root for the guest's modules as CI runs it).
 if(TARGET motion_node AND TARGET drive_emulator)
+  # What a system call and a timer wake-up cost inside the guest (quoted when
+  # the guest cannot hold the cycle).
+  tt_executable(uml_guest_probe SOURCES uml_guest_probe.cpp)
   tt_test(tt_servo_vcan_tests SOURCES servo_vcan_test.cpp DEPS tt_servo tt_can LABELS integration TIMEOUT 300)
   target_compile_definitions(tt_servo_vcan_tests PRIVATE
-    MOTION_NODE_BIN="$<TARGET_FILE:motion_node>" DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>")
-  add_dependencies(tt_servo_vcan_tests motion_node drive_emulator)
+    MOTION_NODE_BIN="$<TARGET_FILE:motion_node>" DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>"
+    CAN_RECORD_BIN="$<TARGET_FILE:can_record>" GUEST_PROBE_BIN="$<TARGET_FILE:uml_guest_probe>")
+  add_dependencies(tt_servo_vcan_tests motion_node drive_emulator can_record uml_guest_probe)
 endif()
 # GCC 12 under the sanitizers warns falsely inside std::regex (-Wmaybe-uninitialized).
 if((TT_SANITIZE OR TT_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

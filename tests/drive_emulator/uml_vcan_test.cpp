@@ -73,9 +73,13 @@ TEST(UmlRun, ReturnsTheGuestCommandsStatusAndOutput) {
 TEST(DriveEmulatorOnVcan, AnswersNmtSdoAndSyncUnderUserModeLinux) {
   const std::string log_path = std::string(TT_BINARY_DIR) + "/drive_emulator_uml_candump.log";
   std::filesystem::remove(log_path);
-  const std::string command = kSource + "/scripts/uml_run.sh --timeout 240 -- " + kSource +
-                              "/tests/drive_emulator/uml_session.sh " + DRIVE_EMULATOR_BIN + " " +
-                              TT_CONFIG_DIR + "/drive_emulator.yaml " + log_path;
+  // --realtime: the session spawns a cansend per request, 50 ms apart; on a
+  // loaded host an unpinned guest can take over a second per spawn, past the
+  // emulator's 1 s SDO timeout in the middle of the segmented upload.
+  const std::string command = kSource + "/scripts/uml_run.sh --timeout 240 --realtime -- " +
+                              kSource + "/tests/drive_emulator/uml_session.sh " +
+                              DRIVE_EMULATOR_BIN + " " + TT_CONFIG_DIR + "/drive_emulator.yaml " +
+                              log_path;
   const int raw = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(raw)) << command;
   const int rc = WEXITSTATUS(raw);

@@ -42,4 +42,32 @@ std::error_code make_error_code(BusErrc e) noexcept {
   return {static_cast<int>(e), busCategory()};
 }
 
+std::error_code Bus::sendBatch(std::span<const Frame> frames, std::size_t& sent) noexcept {
+  sent = 0;
+  for (const Frame& f : frames) {
+    if (const std::error_code ec = send(f)) return ec;
+    ++sent;
+  }
+  return {};
+}
+
+std::error_code Bus::receiveBatch(std::span<Frame> out, Nanos timeout,
+                                  std::size_t& count) noexcept {
+  count = 0;
+  std::error_code result;
+  while (count < out.size()) {
+    const std::error_code ec = receive(out[count], count == 0 ? timeout : 0);
+    if (ec == BusErrc::timeout) break;
+    if (ec == BusErrc::error_frame || ec == BusErrc::bus_off) {
+      if (result != BusErrc::bus_off) result = ec;
+      ++count;
+      continue;
+    }
+    if (ec) return ec;
+    ++count;
+  }
+  if (count == 0) return BusErrc::timeout;
+  return result;
+}
+
 }  // namespace tt::can

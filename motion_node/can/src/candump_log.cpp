@@ -63,6 +63,9 @@ std::error_code CandumpWriter::open(const std::string& path, std::string interfa
   close();
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) return {errno, std::system_category()};
+  // A large buffer: a recorder of 5000 frames/s then writes every ~1600
+  // lines, not every 100 (each write is a costly call under user-mode Linux).
+  std::setvbuf(file_, nullptr, _IOFBF, std::size_t{1} << 16);
   interface_ = std::move(interface);
   lines_ = 0;
   return {};

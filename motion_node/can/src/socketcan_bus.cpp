@@ -26,15 +26,17 @@ int toPollTimeoutMs(Nanos timeout) noexcept {
   return static_cast<int>((timeout + kNanosPerMilli - 1) / kNanosPerMilli);
 }
 
-Nanos realtimeToMonotonic(const timeval& tv) noexcept {
-  // SO_TIMESTAMP stamps with CLOCK_REALTIME; shift into our monotonic clock
-  // with the current offset (the frames are microseconds old).
-  timespec rt{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  const Nanos rt_now = static_cast<Nanos>(rt.tv_sec) * kNanosPerSecond + rt.tv_nsec;
-  const Nanos stamp = static_cast<Nanos>(tv.tv_sec) * kNanosPerSecond + tv.tv_usec * 1000;
-  return monotonicNow() - (rt_now - stamp);
+Nanos readClock(clockid_t clock) noexcept {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<Nanos>(t.tv_sec) * kNanosPerSecond + t.tv_nsec;
 }
+
+// Frames per sendmmsg / recvmmsg call: a cycle's 8 or 7 frames, or a
+// recorder's burst; the buffers live on the stack (no allocation).
+constexpr std::size_t kMaxBatch = 64;
+constexpr std::size_t kControlBytes =
+    CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t));
 
 }  // namespace
 
@@ -76,6 +78,32 @@ std::error_code SocketCanBus::open(const SocketCanOptions& options) noexcept {
     ::close(fd);
     return ec;
   }
+  // The kernel's count of frames dropped for a full receive queue comes with
+  // every frame (SO_RXQ_OVFL): a recorder can prove it lost none.
+  if (::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0) {
+    const std::error_code ec = lastError();
+    ::close(fd);
+    return ec;
+  }
+  if (options.receive_buffer_bytes > 0) {
+    const int bytes = options.receive_buffer_bytes;
+    if (::setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes) < 0 &&
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) < 0) {
+      const std::error_code ec = lastError();
+      ::close(fd);
+      return ec;
+    }
+  }
+  if (options.receive_timeout > 0) {
+    timeval tv{};
+    tv.tv_sec = static_cast<time_t>(options.receive_timeout / kNanosPerSecond);
+    tv.tv_usec = static_cast<suseconds_t>((options.receive_timeout % kNanosPerSecond) / 1000);
+    if (::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) < 0) {
+      const std::error_code ec = lastError();
+      ::close(fd);
+      return ec;
+    }
+  }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
@@ -85,6 +113,8 @@ std::error_code SocketCanBus::open(const SocketCanOptions& options) noexcept {
     return ec;
   }
   fd_ = fd;
+  batches_since_offset_ = kOffsetRefresh;
+  last_drop_count_ = 0;
   state_.store(ControllerState::active, std::memory_order_relaxed);
   return {};
 }
@@ -129,35 +159,121 @@ std::error_code SocketCanBus::send(const Frame& frame) noexcept {
   return BusErrc::tx_buffer_full;
 }
 
-std::error_code SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
+std::error_code SocketCanBus::sendBatch(std::span<const Frame> frames, std::size_t& sent) noexcept {
+  sent = 0;
   if (fd_ < 0) return BusErrc::closed;
+  if (state_.load(std::memory_order_relaxed) == ControllerState::bus_off) {
+    counters_.send_errors.fetch_add(frames.size(), std::memory_order_relaxed);
+    return BusErrc::bus_off;
+  }
+  can_frame raw[kMaxBatch];
+  iovec iov[kMaxBatch];
+  mmsghdr msgs[kMaxBatch];
+  bool retried_enobufs = false;
+  while (sent < frames.size()) {
+    // Stage the valid frames that follow; an invalid one ends the batch.
+    std::size_t n = 0;
+    while (n < kMaxBatch && sent + n < frames.size() && isValid(frames[sent + n])) {
+      const Frame& f = frames[sent + n];
+      raw[n] = can_frame{};
+      raw[n].can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0U) | (f.rtr ? CAN_RTR_FLAG : 0U);
+      raw[n].len = f.dlc;
+      std::memcpy(raw[n].data, f.data.data(), f.dlc);
+      iov[n] = {&raw[n], sizeof(can_frame)};
+      msgs[n] = mmsghdr{};
+      msgs[n].msg_hdr.msg_iov = &iov[n];
+      msgs[n].msg_hdr.msg_iovlen = 1;
+      ++n;
+    }
+    if (n == 0) {
+      counters_.send_errors.fetch_add(1, std::memory_order_relaxed);
+      return BusErrc::invalid_frame;
+    }
+    std::size_t done = 0;
+    while (done < n) {
+      const int r = ::sendmmsg(fd_, msgs + done, static_cast<unsigned>(n - done), 0);
+      if (r > 0) {
+        done += static_cast<std::size_t>(r);
+        sent += static_cast<std::size_t>(r);
+        counters_.sent.fetch_add(static_cast<std::uint64_t>(r), std::memory_order_relaxed);
+        continue;
+      }
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0 && errno == ENOBUFS) {
+        // As in send(): one short wait for transmit-queue room, then give up.
+        counters_.enobufs.fetch_add(1, std::memory_order_relaxed);
+        if (!retried_enobufs) {
+          retried_enobufs = true;
+          pollfd p{fd_, POLLOUT, 0};
+          ::poll(&p, 1, toPollTimeoutMs(options_.enobufs_wait));
+          continue;
+        }
+        counters_.send_errors.fetch_add(1, std::memory_order_relaxed);
+        return BusErrc::tx_buffer_full;
+      }
+      counters_.send_errors.fetch_add(1, std::memory_order_relaxed);
+      return r < 0 ? lastError() : make_error_code(BusErrc::tx_buffer_full);
+    }
+  }
+  return {};
+}
+
+std::error_code SocketCanBus::waitReadable(Nanos timeout) noexcept {
   pollfd p{fd_, POLLIN, 0};
+  timespec ts{};
+  if (timeout > 0) {
+    ts.tv_sec = timeout / kNanosPerSecond;
+    ts.tv_nsec = timeout % kNanosPerSecond;
+  }
   for (;;) {
-    const int r = ::poll(&p, 1, timeout == 0 ? 0 : toPollTimeoutMs(timeout));
+    // ppoll: a nanosecond timeout (poll's milliseconds would stretch a
+    // 1.5 ms TPDO wait to 2 ms).
+    const int r = ::ppoll(&p, 1, timeout < 0 ? nullptr : &ts, nullptr);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) return lastError();
     if (r == 0) return BusErrc::timeout;
-    break;
+    return {};
   }
+}
+
+Nanos SocketCanBus::realtimeOffset() noexcept {
+  if (++batches_since_offset_ >= kOffsetRefresh) {
+    batches_since_offset_ = 0;
+    const Nanos mono = monotonicNow();
+    realtime_offset_ = readClock(CLOCK_REALTIME) - mono;
+  }
+  return realtime_offset_;
+}
+
+std::error_code SocketCanBus::decode(const void* raw_frame, std::size_t length, void* header,
+                                     Frame& out) noexcept {
+  if (length != sizeof(can_frame)) return BusErrc::invalid_frame;  // CAN FD not used
   can_frame raw{};
-  iovec iov{&raw, sizeof raw};
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
-  msghdr msg{};
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof control;
-  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-  if (n < 0) return errno == EAGAIN ? make_error_code(BusErrc::timeout) : lastError();
-  if (n != static_cast<ssize_t>(sizeof raw)) return BusErrc::invalid_frame;  // CAN FD not used
+  std::memcpy(&raw, raw_frame, sizeof raw);
+  auto* msg = static_cast<msghdr*>(header);
   out = Frame{};
-  out.timestamp = monotonicNow();
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMP) {
+  bool stamped = false;
+  for (cmsghdr* c = CMSG_FIRSTHDR(msg); c != nullptr; c = CMSG_NXTHDR(msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_TIMESTAMP) {
       timeval tv{};
       std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
-      out.timestamp = realtimeToMonotonic(tv);
+      out.timestamp = static_cast<Nanos>(tv.tv_sec) * kNanosPerSecond + tv.tv_usec * 1000;
+      stamped = true;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::uint32_t drops = 0;
+      std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+      if (drops != last_drop_count_) {
+        counters_.dropped.fetch_add(drops - last_drop_count_, std::memory_order_relaxed);
+        last_drop_count_ = drops;
+      }
     }
+  }
+  if (!stamped) {
+    out.timestamp = options_.realtime_timestamps ? readClock(CLOCK_REALTIME) : monotonicNow();
+  } else if (!options_.realtime_timestamps) {
+    // SO_TIMESTAMP stamps with CLOCK_REALTIME; shift into our monotonic clock.
+    out.timestamp -= realtimeOffset();
   }
   out.extended = (raw.can_id & CAN_EFF_FLAG) != 0;
   out.rtr = (raw.can_id & CAN_RTR_FLAG) != 0;
@@ -177,6 +293,65 @@ std::error_code SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
   state_.compare_exchange_strong(off, ControllerState::active, std::memory_order_relaxed);
   counters_.received.fetch_add(1, std::memory_order_relaxed);
   return {};
+}
+
+std::error_code SocketCanBus::receiveBatch(std::span<Frame> out, Nanos timeout,
+                                           std::size_t& count) noexcept {
+  count = 0;
+  if (fd_ < 0) return BusErrc::closed;
+  if (out.empty()) return BusErrc::timeout;
+  // A poll (timeout 0) is one recvmmsg; a wait is one ppoll and one recvmmsg.
+  if (timeout != 0) {
+    if (const std::error_code ec = waitReadable(timeout)) return ec;
+  }
+  return receiveInto(out, MSG_DONTWAIT, count);
+}
+
+std::error_code SocketCanBus::receiveBlocking(std::span<Frame> out, std::size_t& count) noexcept {
+  count = 0;
+  if (fd_ < 0) return BusErrc::closed;
+  if (out.empty()) return BusErrc::timeout;
+  // MSG_WAITFORONE: block for the first frame only, then take what is queued.
+  return receiveInto(out, MSG_WAITFORONE, count);
+}
+
+std::error_code SocketCanBus::receiveInto(std::span<Frame> out, int flags,
+                                          std::size_t& count) noexcept {
+  const std::size_t n = out.size() < kMaxBatch ? out.size() : kMaxBatch;
+  can_frame raw[kMaxBatch];
+  iovec iov[kMaxBatch];
+  alignas(cmsghdr) char control[kMaxBatch][kControlBytes];
+  mmsghdr msgs[kMaxBatch];
+  for (std::size_t i = 0; i < n; ++i) {
+    iov[i] = {&raw[i], sizeof(can_frame)};
+    msgs[i] = mmsghdr{};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+    msgs[i].msg_hdr.msg_control = control[i];
+    msgs[i].msg_hdr.msg_controllen = kControlBytes;
+  }
+  // EINTR (a signal during a blocking wait) counts as a timeout, so the
+  // caller sees its stop flag now rather than after the socket timeout.
+  const int r = ::recvmmsg(fd_, msgs, static_cast<unsigned>(n), flags, nullptr);
+  if (r < 0)
+    return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR
+               ? make_error_code(BusErrc::timeout)
+               : lastError();
+  if (r == 0) return BusErrc::timeout;
+  std::error_code result;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(r); ++i) {
+    const std::error_code ec = decode(&raw[i], msgs[i].msg_len, &msgs[i].msg_hdr, out[count]);
+    if (ec == BusErrc::invalid_frame) continue;  // not ours to deliver
+    if (ec && result != BusErrc::bus_off) result = ec;
+    ++count;
+  }
+  if (count == 0) return BusErrc::invalid_frame;
+  return result;
+}
+
+std::error_code SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
+  std::size_t count = 0;
+  return receiveBatch({&out, 1}, timeout, count);
 }
 
 void SocketCanBus::noteErrorFrame(const Frame& f) noexcept {
@@ -201,6 +376,13 @@ void SocketCanBus::noteErrorFrame(const Frame& f) noexcept {
     if (ctrl & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW))
       counters_.dropped.fetch_add(1, std::memory_order_relaxed);
   }
+}
+
+int SocketCanBus::receiveBufferBytes() const noexcept {
+  int bytes = 0;
+  socklen_t len = sizeof bytes;
+  if (fd_ < 0 || ::getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, &len) < 0) return 0;
+  return bytes;
 }
 
 BusStats SocketCanBus::stats() const noexcept {

@@ -65,6 +65,7 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
   c.tpdo_wait = fromMicros(sv.get<double>("tpdo_wait_us", 10.0, 1e6));
   if (c.tpdo_wait >= c.period) sv.fail("tpdo_wait_us", "must be shorter than the servo period");
   c.tpdo_missing_cycles = sv.get<int>("tpdo_missing_cycles", 1, 100000);
+  c.cycle_time_every = sv.getOr<int>("cycle_time_every_cycles", 1, 1, 100000);
   c.following_error_limit = sv.get<double>("following_error_limit_rad", 1e-4, 3.2);
   c.drive_fault_stop = sv.getEnum("drive_fault_stop", {"quick_stop", "decelerate"}) == "quick_stop"
                            ? StopMode::quick_stop

@@ -80,14 +80,17 @@ void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noe
       stats_.counters.overruns += static_cast<std::uint64_t>(lost);
       next += lost * config_.period;
     }
-    cycle(next);
+    cycle(next, woke);  // the wake-up read is the cycle's start: one clock read less
     next += config_.period;
     ++done;
   }
 }
 
 void ServoLoop::cycle(Nanos now) noexcept {
-  const Nanos begin = monotonicNow();
+  cycle(now, monotonicNow());
+}
+
+void ServoLoop::cycle(Nanos now, Nanos begin) noexcept {
   if (last_cycle_start_ != 0) stats_.period.add(begin - last_cycle_start_);
   last_cycle_start_ = begin;
   ++cycle_;
@@ -103,9 +106,11 @@ void ServoLoop::cycle(Nanos now) noexcept {
   computeCommands(now);
   stop_sent_pending_ = false;
   sendCommands();
-  const Nanos wait_begin = monotonicNow();
-  waitForTpdos(now);
-  const Nanos wait_end = monotonicNow();
+  const Nanos wait_begin = monotonicNow();  // the TPDO deadline's origin
+  waitForTpdos(now, wait_begin);
+  const bool timed = config_.cycle_time_every <= 1 ||
+                     cycle_ % static_cast<std::uint64_t>(config_.cycle_time_every) == 0;
+  const Nanos wait_end = timed ? monotonicNow() : 0;
   checkFeedback(now);
   if (stop_sent_pending_) {
     // A stop decided from this cycle's feedback goes out now: the RPDOs are
@@ -115,20 +120,35 @@ void ServoLoop::cycle(Nanos now) noexcept {
     sendCommands();
     stop_sent_pending_ = false;
   }
-  stats_.compute.add((monotonicNow() - begin) - (wait_end - wait_begin));
+  if (timed) stats_.compute.add((monotonicNow() - begin) - (wait_end - wait_begin));
 }
 
 void ServoLoop::drain(Nanos now) noexcept {
-  can::Frame f;
   for (;;) {
-    const std::error_code ec = bus_.receive(f, 0);
+    std::size_t count = 0;
+    const std::error_code ec = bus_.receiveBatch(rx_, 0, count);
     if (ec == can::BusErrc::timeout) return;
-    if (ec) {
-      handleBusError(ec, now);
-      if (ec == can::BusErrc::closed) return;
+    handleReceived(count, ec, now, false);
+    if (ec == can::BusErrc::closed) return;
+    if (count < rx_.size()) return;  // the queue is empty: no second call to learn it
+  }
+}
+
+void ServoLoop::handleReceived(std::size_t count, std::error_code ec, Nanos now,
+                               bool in_wait) noexcept {
+  if (ec && ec != can::BusErrc::error_frame && ec != can::BusErrc::bus_off) {
+    handleBusError(ec, now);  // a failure of the receive itself
+    return;
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const can::Frame& f = rx_[k];
+    if (f.error) {
+      handleBusError(ec == can::BusErrc::bus_off ? make_error_code(can::BusErrc::bus_off)
+                                                 : make_error_code(can::BusErrc::error_frame),
+                     now);
       continue;
     }
-    dispatch(f, now, false);
+    dispatch(f, now, in_wait);
   }
 }
 
@@ -258,36 +278,46 @@ void ServoLoop::computeCommands(Nanos now) noexcept {
 }
 
 void ServoLoop::sendCommands() noexcept {
-  if (bus_.send(canopen::syncFrame())) ++stats_.counters.send_errors;
-  for (std::size_t i = 0; i < config_.joint_count; ++i) {
-    DriveView& d = drives_[i];
-    const std::error_code ec =
-        bus_.send(canopen::encodeRpdo(config_.joints[i].node_id, {d.controlword, d.target_counts}));
-    if (ec) {
-      ++stats_.counters.send_errors;
+  // SYNC first, then the RPDOs (synchronous: they act at the next SYNC), in
+  // one batch.
+  tx_[0] = canopen::syncFrame();
+  const std::size_t n = config_.joint_count;
+  for (std::size_t i = 0; i < n; ++i)
+    tx_[i + 1] = canopen::encodeRpdo(config_.joints[i].node_id,
+                                     {drives_[i].controlword, drives_[i].target_counts});
+  // A frame that fails is counted and skipped; the rest still go out.
+  for (std::size_t at = 0; at < n + 1;) {
+    std::size_t sent = 0;
+    const std::error_code ec = bus_.sendBatch({tx_.data() + at, n + 1 - at}, sent);
+    at += sent;
+    if (!ec) break;
+    ++stats_.counters.send_errors;
+    ++at;
+    if (ec == can::BusErrc::bus_off || ec == can::BusErrc::closed) {
+      stats_.counters.send_errors += n + 1 - std::min(at, n + 1);  // none can go out
       if (ec == can::BusErrc::bus_off) handleBusError(ec, 0);
+      break;
     }
   }
   if (report_.reason != StopReason::none && report_.stop_cycle == 0) report_.stop_cycle = cycle_;
 }
 
-void ServoLoop::waitForTpdos(Nanos now) noexcept {
+void ServoLoop::waitForTpdos(Nanos now, Nanos wait_begin) noexcept {
   for (std::size_t i = 0; i < config_.joint_count; ++i) drives_[i].fresh = false;
   fresh_count_ = 0;
-  const Nanos deadline = monotonicNow() + config_.tpdo_wait;
-  can::Frame f;
+  const Nanos deadline = wait_begin + config_.tpdo_wait;
+  Nanos left = config_.tpdo_wait;
   while (fresh_count_ < config_.joint_count) {
     // Past the deadline still take what is already queued (poll): a
     // descheduled servo thread must not miss TPDOs that did arrive.
-    const Nanos left = std::max<Nanos>(deadline - monotonicNow(), 0);
-    const std::error_code ec = bus_.receive(f, left);
+    std::size_t count = 0;
+    const std::error_code ec = bus_.receiveBatch(rx_, left, count);
     if (ec == can::BusErrc::timeout) break;
-    if (ec) {
-      handleBusError(ec, now);
-      if (ec == can::BusErrc::closed || left == 0) break;
-      continue;
-    }
-    dispatch(f, now, true);
+    handleReceived(count, ec, now, true);
+    if (ec == can::BusErrc::closed) break;
+    if (fresh_count_ >= config_.joint_count) break;
+    if (left == 0 && count < rx_.size()) break;  // the queue is empty and the time is up
+    left = std::max<Nanos>(deadline - monotonicNow(), 0);
   }
 }
 

@@ -4,7 +4,9 @@
 // style), because the servo cycle must never throw.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <system_error>
 
 #include "tt/can/frame.hpp"
@@ -60,6 +62,24 @@ class Bus {
   virtual std::error_code receive(Frame& out, Nanos timeout) noexcept = 0;
 
   [[nodiscard]] virtual BusStats stats() const noexcept = 0;
+
+  /// Sends `frames` in order and stores in `sent` how many went out. Returns
+  /// {} when all did, else the first failure (frames after it are not sent).
+  /// SocketCanBus does it in one sendmmsg: where every system call is costly
+  /// (user-mode Linux) a cycle's SYNC + 7 RPDOs cost one call, not eight.
+  /// The default sends one by one.
+  virtual std::error_code sendBatch(std::span<const Frame> frames, std::size_t& sent) noexcept;
+
+  /// Waits up to `timeout` ns (0 = poll, negative = forever) for a first
+  /// frame, then takes every frame already queued, up to out.size(); `count`
+  /// says how many were stored. Error frames are stored too (Frame::error).
+  /// Returns BusErrc::timeout when nothing came; BusErrc::bus_off or
+  /// BusErrc::error_frame when the batch holds error frames (bus-off wins);
+  /// another code for a failure (count frames may still be valid).
+  /// SocketCanBus does it in at most one poll and one recvmmsg. The default
+  /// calls receive() until it times out.
+  virtual std::error_code receiveBatch(std::span<Frame> out, Nanos timeout,
+                                       std::size_t& count) noexcept;
 
   /// Overloads with an out-parameter, for callers that prefer a bool.
   bool send(const Frame& frame, std::error_code& ec) noexcept {

@@ -45,6 +45,10 @@ struct ServoConfig {
   Nanos period = 3 * kNanosPerMilli;
   int lead_cycles = 3;
   Nanos tpdo_wait = 1500 * kNanosPerMicro;
+  /// Measure the cycle's CPU time (CycleStats::compute) every this many
+  /// cycles: a measurement reads the clock twice more, and under user-mode
+  /// Linux (no vDSO) each read is a system call costing tens of microseconds.
+  int cycle_time_every = 1;
   int tpdo_missing_cycles = 1;
   double following_error_limit = 0.1;  // rad
   StopMode drive_fault_stop = StopMode::quick_stop;

@@ -109,6 +109,10 @@ class ServoLoop {
 
   /// One cycle at `now` (ns on the clock the bus stamps frames with).
   void cycle(Nanos now) noexcept;
+  /// The same for a caller that has just read CLOCK_MONOTONIC (e.g. its
+  /// wake-up time) as `began`: one clock read less per cycle, which counts
+  /// where a read is a system call (user-mode Linux).
+  void cycle(Nanos now, Nanos began) noexcept;
 
   /// Real-time loop on CLOCK_MONOTONIC until `stop` is true or `max_cycles`
   /// cycles ran (0 = no limit).
@@ -141,11 +145,12 @@ class ServoLoop {
 
  private:
   void drain(Nanos now) noexcept;
+  void handleReceived(std::size_t count, std::error_code ec, Nanos now, bool in_wait) noexcept;
   void dispatch(const can::Frame& f, Nanos now, bool in_wait) noexcept;
   void handleBusError(std::error_code ec, Nanos now) noexcept;
   void computeCommands(Nanos now) noexcept;
   void sendCommands() noexcept;
-  void waitForTpdos(Nanos now) noexcept;
+  void waitForTpdos(Nanos now, Nanos wait_begin) noexcept;
   void checkFeedback(Nanos now) noexcept;
   void triggerStop(StopReason reason, int joint, StopMode mode) noexcept;
   void holdAtActual() noexcept;
@@ -176,6 +181,10 @@ class ServoLoop {
   Nanos last_plan_time_ = 0;
   Nanos last_cycle_start_ = 0;
   std::size_t fresh_count_ = 0;
+  // Frames of one cycle, sent and received in batches: under user-mode Linux
+  // every system call costs tens of microseconds (docs/can.md).
+  std::array<can::Frame, kMaxJoints + 1> tx_{};
+  std::array<can::Frame, 32> rx_{};
 };
 
 /// SCHED_FIFO at `priority` and/or mlockall(MCL_CURRENT | MCL_FUTURE) for the
