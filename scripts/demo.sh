@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The README's main job: installs what is needed, builds, and runs the whole
-# simulated system on this machine (scripts/main_job.sh says what that is
-# today). Extra arguments go to scripts/main_job.sh.
+# The README's main job: installs what is needed, builds (build/release), and
+# runs the whole simulated robot on this machine: world_sim, motion_node,
+# vision_node (and the drive emulator on vcan0 where the machine has it) as
+# separate processes for 50 serves, then the summary and the PNG plots
+# (scripts/main_job.sh; docs/world.md). Extra arguments go to
+# scripts/main_job.sh, e.g. `scripts/demo.sh --serves 10`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -11,4 +14,4 @@ scripts/build.sh release >/tmp/tt-demo-build.log 2>&1 || {
   echo "demo: build failed; full log in /tmp/tt-demo-build.log" >&2
   exit 1
 }
-exec scripts/main_job.sh "$@"
+TT_BUILD_DIR=build/release exec scripts/main_job.sh "$@"

@@ -1,72 +1,274 @@
 #!/usr/bin/env bash
-# The main job of today (scripts/demo.sh installs and builds, then calls this;
-# this script builds nothing). On this machine it starts motion_node and a
-# producer -- tt_replay streaming a generated serve trajectory -- and prints
-# what motion_node received, the clock offset it estimated and its link
-# statistics.
-#   scripts/main_job.sh [--build DIR] [--seed N] [--loops N] [--port P] [--speed F]
+# The README's main job: the whole simulated robot as separate processes on
+# this machine, each started as a user would start it (docs/world.md):
+#
+#   world_sim serve      draws N serves, writes serves.csv and truth.csv
+#   drive_emulator       the 7 drives on vcan0, when this machine has vcan0;
+#                        otherwise motion_node emulates them on its in-process
+#                        simulated bus (the summary says which bus ran)
+#   motion_node          --pipeline: link, estimator, return planning, strokes,
+#                        the 3 ms servo loop over CAN; feedback, ball and
+#                        statistics logs
+#   vision_node          --source world: the synthetic stereo cameras render
+#                        the true ball in real time, detect, triangulate,
+#                        publish to motion_node; writes world_epoch_ns.txt
+#   world_sim score      the racket-ball contact from the logged drive
+#                        feedback, the summary and PNG plots
+#
+#   scripts/main_job.sh [--serves N] [--seed S] [--out DIR] [--netns]
+#                       [--can auto|sim|vcan] [--rt-priority P|none] [--port P]
+#                       [--plot-serve I]
+#
+# --serves N     serves (default 50; one every serve_interval_s of config/world.yaml)
+# --seed S       world seed (default: config/world.yaml's)
+# --out DIR      output folder (default out/rally); logs in DIR/logs
+# --netns        vision_node and motion_node in two network namespaces
+#                (scripts/netns_pair.sh; needs root)
+# --can MODE     auto (vcan0 if present, else sim), sim, or vcan (fail without vcan0)
+# --rt-priority  SCHED_FIFO priority of motion_node and drive_emulator (chrt -f;
+#                default 50 where permitted, as on the robot's motion PC;
+#                none: ordinary scheduling, so a loaded host delays TPDOs and the
+#                servo's safety stop may end the play)
+# Binaries come from $TT_BUILD_DIR (default build/release); this script
+# builds nothing (scripts/demo.sh builds, then calls it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-build=build/release
-seed=1
-loops=3
+build=${TT_BUILD_DIR:-build/release}
+serves=50
+seed=""
+out=out/rally
+netns=0
+can_mode=auto
 port=47800
-speed=1
+plot_serve=""
+rt_priority=50
 while [ $# -gt 0 ]; do
   case "$1" in
-    --build) build=$2; shift 2 ;;
-    --seed) seed=$2; shift 2 ;;
-    --loops) loops=$2; shift 2 ;;
-    --port) port=$2; shift 2 ;;
-    --speed) speed=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    --serves) serves=${2:?--serves needs a number}; shift 2 ;;
+    --seed) seed=${2:?--seed needs a number}; shift 2 ;;
+    --out) out=${2:?--out needs a folder}; shift 2 ;;
+    --netns) netns=1; shift ;;
+    --can) can_mode=${2:?--can needs auto, sim or vcan}; shift 2 ;;
+    --port) port=${2:?--port needs a number}; shift 2 ;;
+    --plot-serve) plot_serve=${2:?--plot-serve needs a serve index}; shift 2 ;;
+    --rt-priority) rt_priority=${2:?--rt-priority needs 1..99 or none}; shift 2 ;;
+    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
     *) echo "main_job: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-
-motion=$build/motion_node/app/motion_node
-replay=$build/tools/replay/tt_replay
-for b in "$motion" "$replay"; do
-  if [ ! -x "$b" ]; then
-    echo "main_job: $b is missing; build first (scripts/build.sh release)" >&2
-    exit 1
+[[ "$serves" =~ ^[1-9][0-9]*$ ]] || { echo "main_job: --serves '$serves' is not a positive integer" >&2; exit 2; }
+[ -z "$seed" ] || [[ "$seed" =~ ^[0-9]+$ ]] || { echo "main_job: --seed '$seed' is not a non-negative integer" >&2; exit 2; }
+[[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -ge 1 ] && [ "$port" -le 65535 ] ||
+  { echo "main_job: --port '$port' is not a port number" >&2; exit 2; }
+case "$can_mode" in auto|sim|vcan) ;; *) echo "main_job: --can '$can_mode': auto, sim or vcan" >&2; exit 2 ;; esac
+# The real-time processes under SCHED_FIFO when this host permits it.
+rt=()
+if [ "$rt_priority" != none ]; then
+  [[ "$rt_priority" =~ ^[0-9]+$ ]] && [ "$rt_priority" -ge 1 ] && [ "$rt_priority" -le 99 ] ||
+    { echo "main_job: --rt-priority '$rt_priority': 1..99 or none" >&2; exit 2; }
+  if chrt -f "$rt_priority" true 2>/dev/null; then
+    rt=(chrt -f "$rt_priority")
+  else
+    echo "main_job: SCHED_FIFO not permitted here (needs CAP_SYS_NICE): ordinary scheduling" >&2
   fi
+fi
+scheduling=${rt[*]:-ordinary scheduling}
+
+world_sim=$build/sim/world/world_sim
+motion=$build/motion_node/app/motion_node
+vision=$build/vision_node/app/vision_node
+emulator=$build/sim/drive_emulator/drive_emulator
+for b in "$world_sim" "$motion" "$vision"; do
+  [ -x "$b" ] || { echo "main_job: $b is missing; build first (scripts/build.sh release, or set TT_BUILD_DIR)" >&2; exit 1; }
 done
 
-work=$(mktemp -d)
-fifo=$work/motion.out
-mkfifo "$fifo"
-motion_pid=""
-cleanup() {
-  if [ -n "$motion_pid" ] && kill -0 "$motion_pid" 2>/dev/null; then kill -TERM "$motion_pid" || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-echo "main_job: motion_node on 127.0.0.1:$port, tt_replay streaming generated serve (seed $seed) x$loops"
-"$motion" --config-dir config --port "$port" --print-every 20 --stats-interval 1 \
-  --record "$work/received.tt" >"$fifo" 2>&1 &
-motion_pid=$!
-sed -u 's/^/[motion_node] /' <"$fifo" &
-printer_pid=$!
-
-# The replay client waits for motion_node (reconnecting with backoff) itself.
-set +e
-"$replay" --config-dir config --port "$port" --generate-serve --seed "$seed" --loops "$loops" \
-  --speed "$speed" --print-every 40 --wait 10 2>&1 | sed -u 's/^/[tt_replay]   /'
-replay_status=${PIPESTATUS[0]}
-set -e
-
-sleep 0.3  # let motion_node take the last observations in
-kill -TERM "$motion_pid"
-wait "$motion_pid"
-motion_status=$?
-motion_pid=""
-wait "$printer_pid" || true
-
-if [ "$replay_status" -ne 0 ] || [ "$motion_status" -ne 0 ]; then
-  echo "main_job: FAILED (tt_replay exit $replay_status, motion_node exit $motion_status)" >&2
+# Which CAN bus: vcan0 with the drive emulator as its own process, or the
+# simulated bus inside motion_node.
+can_bus=sim
+if [ "$can_mode" != sim ] && ip link show vcan0 >/dev/null 2>&1; then
+  can_bus=vcan0
+  [ -x "$emulator" ] || { echo "main_job: $emulator is missing (needed on vcan0)" >&2; exit 1; }
+elif [ "$can_mode" = vcan ]; then
+  echo "main_job: --can vcan but this machine has no vcan0 (sudo modprobe vcan; sudo ip link add dev vcan0 type vcan; sudo ip link set up vcan0)" >&2
   exit 1
 fi
+
+mkdir -p "$out/logs"
+out=$(cd "$out" && pwd)
+logs=$out/logs
+rm -f "$out"/serve_*.png "$out"/world_epoch_ns.txt "$out"/feedback.csv "$out"/ball_log.csv \
+  "$out"/motion_stats.json "$out"/summary.txt "$out"/outcomes.csv
+
+# The world config, with the seed if one was given (a copy beside the outputs).
+world_config=config/world.yaml
+if [ -n "$seed" ]; then
+  world_config=$out/world.yaml
+  sed "s/^  seed: .*/  seed: $seed/" config/world.yaml >"$world_config"
+  cp config/ball.yaml config/robot.yaml "$out/"
+fi
+interval=$(sed -n 's/^  serve_interval_s: *\([0-9.]*\).*/\1/p' config/world.yaml)
+
+# Two network namespaces: motion_node listens on the motion side's address,
+# its allowlist holds the vision side's; each side gets its config folder.
+motion_config=config
+vision_config=config
+motion_host=127.0.0.1
+run_motion=()
+run_vision=()
+netns_up=0
+if [ "$netns" = 1 ]; then
+  scripts/netns_pair.sh up >"$logs/netns.log" 2>&1 ||
+    { cat "$logs/netns.log" >&2; echo "main_job: --netns: scripts/netns_pair.sh up failed" >&2; exit 1; }
+  netns_up=1
+  motion_host=10.77.0.2
+  motion_config=$out/config-motion
+  vision_config=$out/config-vision
+  rm -rf "$motion_config" "$vision_config"
+  cp -r config "$motion_config"
+  cp -r config "$vision_config"
+  sed -i -e "s/^    listen_address: .*/    listen_address: $motion_host/" \
+    -e "s|^    allowlist: .*|    allowlist: [10.77.0.1/32]|" "$motion_config/link.yaml"
+  sed -i "s/^    host: .*/    host: $motion_host/" "$vision_config/link.yaml"
+  run_motion=(ip netns exec tt-motion)
+  run_vision=(ip netns exec tt-vision)
+fi
+
+pids=()
+names=()
+vision_pid=""
+cleanup() {
+  if [ -n "$vision_pid" ] && kill -0 "$vision_pid" 2>/dev/null; then kill -TERM "$vision_pid" 2>/dev/null || true; fi
+  for i in "${!pids[@]}"; do
+    if kill -0 "${pids[$i]}" 2>/dev/null; then kill -TERM "${pids[$i]}" 2>/dev/null || true; fi
+  done
+  wait 2>/dev/null || true
+  if [ "$netns_up" = 1 ]; then scripts/netns_pair.sh down >>"$logs/netns.log" 2>&1 || true; fi
+}
+trap cleanup EXIT
+trap 'echo "main_job: interrupted" >&2; exit 130' INT TERM
+
+# Fails the job naming the process that died and showing the end of its log.
+check_alive() {
+  for i in "${!pids[@]}"; do
+    if ! kill -0 "${pids[$i]}" 2>/dev/null; then
+      local status=0
+      wait "${pids[$i]}" || status=$?
+      echo "main_job: FAILED: ${names[$i]} exited (status $status) while the rally ran; last lines of $logs/${names[$i]}.log:" >&2
+      tail -15 "$logs/${names[$i]}.log" >&2
+      exit 1
+    fi
+  done
+}
+
+start() {  # name, command...
+  local name=$1
+  shift
+  "$@" >"$logs/$name.log" 2>&1 &
+  pids+=($!)
+  names+=("$name")
+}
+
+echo "main_job: $serves serves, world config $world_config, CAN bus ${can_bus/sim/in-process simulated bus}, output $out"
+echo "main_job: [1/5] world_sim serve"
+"$world_sim" --config "$world_config" serve --serves "$serves" --out "$out" >"$logs/world_sim_serve.log" 2>&1 ||
+  { tail -15 "$logs/world_sim_serve.log" >&2; echo "main_job: FAILED: world_sim serve" >&2; exit 1; }
+
+motion_can=(--can-bus sim)
+if [ "$can_bus" = vcan0 ]; then
+  echo "main_job: [2/5] drive_emulator on vcan0"
+  start drive_emulator "${rt[@]}" "$emulator" --config config/drive_emulator.yaml --interface vcan0 --status-period 10
+  sleep 0.5
+  check_alive
+  motion_can=(--can-bus socketcan --can-if vcan0)
+else
+  echo "main_job: [2/5] no vcan0: the drives are emulated inside motion_node (--can-bus sim)"
+fi
+
+echo "main_job: [3/5] motion_node --pipeline on $motion_host:$port ($scheduling)"
+start motion_node "${run_motion[@]}" "${rt[@]}" "$motion" --config-dir "$motion_config" --port "$port" --pipeline \
+  "${motion_can[@]}" --print-every 0 --stats-interval 10 \
+  --feedback-log "$out/feedback.csv" --ball-log "$out/ball_log.csv" --stats-json "$out/motion_stats.json"
+# Ready when it listens (the servo start-up comes first).
+for _ in $(seq 1 100); do
+  grep -q "motion_node: listening" "$logs/motion_node.log" 2>/dev/null && break
+  check_alive
+  sleep 0.1
+done
+grep -q "motion_node: listening" "$logs/motion_node.log" ||
+  { tail -15 "$logs/motion_node.log" >&2; echo "main_job: FAILED: motion_node did not start listening in 10 s" >&2; exit 1; }
+
+echo "main_job: [4/5] vision_node --source world (real time, about $(awk -v n="$serves" -v i="$interval" 'BEGIN{printf "%.0f", n*i}') s)"
+start vision_node "${run_vision[@]}" "$vision" --config-dir "$vision_config" --source world --truth "$out" \
+  --motion-host "$motion_host" --motion-port "$port"
+vision_pid=${pids[-1]}
+unset 'pids[-1]' 'names[-1]'  # its exit is the normal end; the others must live on
+for _ in $(seq 1 200); do
+  [ -s "$out/world_epoch_ns.txt" ] && break
+  kill -0 "$vision_pid" 2>/dev/null || break
+  sleep 0.05
+done
+last_reported=-1
+while kill -0 "$vision_pid" 2>/dev/null; do
+  check_alive
+  if [ -s "$out/world_epoch_ns.txt" ]; then
+    k=$(python3 -c "import math,time,sys; e=int(open(sys.argv[1]).read()); print(math.floor((time.monotonic_ns()-e)/1e9/float(sys.argv[2])))" \
+      "$out/world_epoch_ns.txt" "$interval" 2>/dev/null || echo -1)
+    if [ "$k" -ge 0 ] && [ "$k" -lt "$serves" ] && [ "$k" -ne "$last_reported" ]; then
+      obs=$(grep -c ',obs,' "$out/ball_log.csv" 2>/dev/null || true)
+      echo "main_job: serve $((k + 1)) of $serves (observations so far: ${obs:-0})"
+      last_reported=$k
+    fi
+  fi
+  sleep 0.25
+done
+vision_status=0
+wait "$vision_pid" || vision_status=$?
+vision_pid=""
+if [ "$vision_status" -ne 0 ]; then
+  tail -15 "$logs/vision_node.log" >&2
+  echo "main_job: FAILED: vision_node exited with status $vision_status" >&2
+  exit 1
+fi
+check_alive
+sleep 0.5  # the last observations and the arm's return to ready
+
+# Stop motion_node (decelerates to hold, writes its logs and statistics), then the drives.
+stop_status=0
+for i in "${!pids[@]}"; do
+  [ "${names[$i]}" = motion_node ] || continue
+  kill -TERM "${pids[$i]}"
+  wait "${pids[$i]}" || stop_status=$?
+done
+for i in "${!pids[@]}"; do
+  [ "${names[$i]}" = drive_emulator ] || continue
+  kill -TERM "${pids[$i]}"
+  wait "${pids[$i]}" || true
+done
+pids=()
+names=()
+if [ "$stop_status" -ne 0 ]; then
+  tail -15 "$logs/motion_node.log" >&2
+  echo "main_job: FAILED: motion_node exited with status $stop_status" >&2
+  exit 1
+fi
+for f in feedback.csv ball_log.csv motion_stats.json world_epoch_ns.txt; do
+  [ -s "$out/$f" ] || { echo "main_job: FAILED: $out/$f is missing or empty" >&2; exit 1; }
+done
+
+echo "main_job: [5/5] world_sim score"
+score_args=(--config "$world_config" score --truth "$out" --feedback "$out/feedback.csv"
+  --world-epoch "$out/world_epoch_ns.txt" --motion-stats "$out/motion_stats.json"
+  --ball-log "$out/ball_log.csv" --out "$out")
+[ -z "$plot_serve" ] || score_args+=(--plot-serve "$plot_serve")
+"$world_sim" "${score_args[@]}" >"$logs/world_sim_score.log" 2>&1 ||
+  { tail -20 "$logs/world_sim_score.log" >&2; echo "main_job: FAILED: world_sim score" >&2; exit 1; }
+
+echo
+echo "=== rally summary ($out/summary.txt) ==="
+cat "$out/summary.txt"
+echo
+echo "plots:"
+ls "$out"/serve_*.png | sed 's/^/  /'
+echo "logs: $logs"
 echo "main_job: done"

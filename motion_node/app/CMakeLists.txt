@@ -1,6 +1,6 @@
 # motion_node: a thin main over tt_motion_app (the run loop and its components).
 tt_library(tt_motion_app
-  SOURCES src/motion_node.cpp src/options.cpp
+  SOURCES src/motion_node.cpp src/options.cpp src/csv_log.cpp src/json_text.cpp
   DEPS tt_link tt_core CLI11::CLI11 fmt::fmt)
 # The servo loop over CAN as a component (issue 6); in-process emulated drives
 # for "--can-bus sim" (sim/ is built in every flavour).

@@ -30,16 +30,18 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     tt::MonotonicClock clock;
     tt::motion_app::MotionNode node(settings, clock, std::cout);
-    tt::servo::ReferenceSource* references = nullptr;
-    if (cli.pipeline) {
-      auto pipeline = tt::motion_app::makePipelineComponent(cli.config_dir, clock);
-      references = &pipeline->referenceSource();
-      node.addComponent(std::move(pipeline));
-    }
+    std::unique_ptr<tt::motion_app::PipelineComponentApi> pipeline;
+    if (cli.pipeline)
+      pipeline = tt::motion_app::makePipelineComponent(cli.config_dir, clock, cli.ball_log);
+    std::unique_ptr<tt::motion_app::ServoComponentApi> servo;
     if (cli.servo)
-      node.addComponent(tt::motion_app::makeServoComponent(
+      servo = tt::motion_app::makeServoComponent(
           {cli.config_dir, cli.can_bus, cli.can_interface, cli.servo_test_trajectory,
-           cli.candump_log, references}));
+           cli.candump_log, pipeline ? &pipeline->referenceSource() : nullptr, cli.feedback_log});
+    // The pipeline goes to fault when the servo stops on its own.
+    if (pipeline) pipeline->watchServo(servo.get());
+    if (pipeline) node.addComponent(std::move(pipeline));  // the node outlives both
+    if (servo) node.addComponent(std::move(servo));
     node.run(g_stop);
   } catch (const tt::config::ConfigError& e) {
     std::cerr << "motion_node: configuration error: " << e.what() << "\n";

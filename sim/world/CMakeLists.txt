@@ -12,8 +12,8 @@ tt_library(tt_world_core
 # The parts that need the arm model (FK of joint logs), once kinematics exists.
 if(TARGET tt_kinematics)
   tt_library(tt_world
-    SOURCES src/racket_track.cpp src/scoring.cpp src/rally_plot.cpp
+    SOURCES src/racket_track.cpp src/scoring.cpp src/rally_plot.cpp src/motion_logs.cpp
     DEPS tt_world_core tt_kinematics
-    PRIVATE_DEPS tt_core fmt::fmt)
+    PRIVATE_DEPS tt_core fmt::fmt yaml-cpp)
   tt_executable(world_sim SOURCES app/main.cpp DEPS tt_world tt_core CLI11::CLI11 spdlog::spdlog fmt::fmt)
 endif()

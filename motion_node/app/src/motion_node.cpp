@@ -3,6 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "tt/motion_app/json_text.hpp"
 
 namespace tt::motion_app {
 
@@ -77,6 +82,45 @@ void MotionNode::run(const std::atomic<bool>& stop) {
   out_ << "motion_node: final statistics\n";
   report(out_);
   out_.flush();
+  if (!settings_.stats_json_path.empty()) {
+    std::ofstream json(settings_.stats_json_path);
+    reportJson(json);
+    json << "\n";
+    if (!json) {
+      throw std::runtime_error("cannot write the statistics to " + settings_.stats_json_path);
+    }
+    out_ << "motion_node: statistics written to " << settings_.stats_json_path << "\n";
+  }
+}
+
+void MotionNode::reportJson(std::ostream& out) const {
+  const auto s = consumer_.stats();
+  const Nanos now = clock_.now();
+  out << fmt::format(
+      R"({{"motion_clock_ns": {}, "link": {{"state": "{}", "received": {}, "accepted": {}, )"
+      R"("mailbox_overwritten": {}, "framing_errors": {}, "producers": [)",
+      now, link::toString(s.state), received_, s.connections_accepted, s.mailbox_overwritten,
+      s.framing_errors);
+  // Open and closed producers alike: the clock offset is what maps a
+  // producer's stamps (e.g. vision_node's world epoch) onto the motion clock.
+  bool first = true;
+  const auto peer = [&](const link::PeerStats& p) {
+    out << fmt::format(R"({}{{"name": {}, "address": {}, "state": "{}", "clock_offset_ns": {}, )"
+                       R"("best_round_trip_ns": {}, "sync_samples": {}, "delivered": {}}})",
+                       first ? "" : ", ", jsonString(p.name), jsonString(p.address),
+                       link::toString(p.state), p.clock_offset, p.best_round_trip, p.sync_samples,
+                       p.delivered);
+    first = false;
+  };
+  for (const auto& p : s.peers) peer(p);
+  for (const auto& p : s.closed_peers) peer(p);
+  out << "]}";
+  for (const auto& c : components_) {
+    std::ostringstream member;
+    c->reportJson(member);
+    if (!member.str().empty()) out << ", " << member.str();
+  }
+  out << "}";
 }
 
 void MotionNode::report(std::ostream& out) const {

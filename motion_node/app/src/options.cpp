@@ -37,8 +37,23 @@ std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   app.add_flag("--servo-test-trajectory", out.servo_test_trajectory,
                "stream can.yaml's test joint trajectory (implies --servo)");
   app.add_option("--candump-log", out.candump_log, "sim bus: write every CAN frame to FILE");
+  app.add_option("--feedback-log", out.feedback_log,
+                 "write t_ns,q1..q7,r1..r7 (measured and sent joint positions) every servo cycle "
+                 "to FILE (needs --servo)");
+  app.add_option("--ball-log", out.ball_log,
+                 "write every observation with the pipeline's prediction, its plans and state "
+                 "changes to FILE (needs --pipeline)");
+  app.add_option("--stats-json", out.stats_json,
+                 "write the final statistics (link, clock offsets, pipeline latency per stage, "
+                 "servo, CAN bus) to FILE as JSON");
   try {
     app.parse(argc, argv);
+    if (!out.ball_log.empty() && !out.pipeline)
+      throw CLI::ValidationError("--ball-log", "needs --pipeline");
+    if (!out.feedback_log.empty() && !(out.servo || out.pipeline || !out.can_bus.empty() ||
+                                       !out.can_interface.empty() || out.servo_test_trajectory))
+      throw CLI::ValidationError("--feedback-log",
+                                 "needs the servo (--servo, --pipeline or --can-bus)");
     out.servo = out.servo || out.pipeline || !out.can_bus.empty() || !out.can_interface.empty() ||
                 out.servo_test_trajectory;
   } catch (const CLI::ParseError& e) {
@@ -59,6 +74,7 @@ MotionNodeSettings makeSettings(const CommandLine& cli) {
   }
   if (cli.port >= 0) s.link.port = static_cast<std::uint16_t>(cli.port);
   s.record_path = cli.record_path;
+  s.stats_json_path = cli.stats_json;
   s.duration_s = cli.duration_s;
   s.stats_interval_s = cli.stats_interval_s;
   s.print_every = cli.print_every;

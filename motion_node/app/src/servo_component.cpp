@@ -10,6 +10,8 @@
 #include "tt/can/candump_log.hpp"
 #include "tt/can/sim_bus.hpp"
 #include "tt/can/socketcan_bus.hpp"
+#include "tt/motion_app/csv_log.hpp"
+#include "tt/motion_app/spsc_ring.hpp"
 #include "tt/servo/servo_loop.hpp"
 #ifdef TT_WITH_DRIVE_SIM
 #include "tt/drive_sim/emulator.hpp"
@@ -19,7 +21,24 @@
 namespace tt::motion_app {
 namespace {
 
-class ServoComponent final : public Component {
+// One servo cycle as the feedback log sees it.
+struct FeedbackRow {
+  Nanos t = 0;             // the cycle's start: its SYNC goes out right after
+  servo::JointVector q{};  // measured (TPDO 0x6064) at that SYNC
+  servo::JointVector r{};  // reference sent in this cycle (after the limiter)
+};
+
+// 2^14 cycles = 49 s at 3 ms: the run loop drains it every millisecond.
+constexpr std::size_t kFeedbackRingCapacity = 1 << 14;
+
+std::string feedbackHeader(std::size_t joints) {
+  std::string h = "t_ns";
+  for (std::size_t i = 1; i <= joints; ++i) h += fmt::format(",q{}", i);
+  for (std::size_t i = 1; i <= joints; ++i) h += fmt::format(",r{}", i);
+  return h;
+}
+
+class ServoComponent final : public ServoComponentApi {
  public:
   explicit ServoComponent(const ServoOptions& o)
       : options_(o), config_(servo::loadServoConfig(o.config_dir + "/can.yaml")) {
@@ -30,6 +49,10 @@ class ServoComponent final : public Component {
     }
     if (!o.interface.empty()) config_.interface = o.interface;
     if (!o.candump_log.empty()) config_.candump_log = o.candump_log;
+    if (!o.feedback_log.empty()) {
+      feedback_log_ = std::make_unique<CsvLog>(o.feedback_log, feedbackHeader(config_.joint_count));
+      feedback_ring_ = std::make_unique<SpscRing<FeedbackRow>>(kFeedbackRingCapacity);
+    }
     if (o.source != nullptr) {
       external_ = o.source;
     } else if (o.test_trajectory) {
@@ -42,6 +65,13 @@ class ServoComponent final : public Component {
   }
 
   [[nodiscard]] const char* name() const noexcept override { return "servo"; }
+
+  [[nodiscard]] bool safetyStopped() const noexcept override {
+    if (!loop_ || requested_stop_.load(std::memory_order_relaxed)) return false;
+    const auto s = loop_->state();
+    return s == servo::ServoState::stopping || s == servo::ServoState::stopped ||
+           s == servo::ServoState::fault;
+  }
 
   void start() override {
     can::Bus* bus = nullptr;
@@ -73,13 +103,23 @@ class ServoComponent final : public Component {
             servo::applyRealtime(config_.sched_fifo, config_.priority, config_.mlockall);
         if (!err.empty()) spdlog::warn("servo: real-time settings not applied: {}", err);
       }
-      loop_->run(stop_);
+      runLoop();
     });
+  }
+
+  void poll(Nanos now) noexcept override {
+    if (!feedback_log_) return;
+    drainFeedback();
+    if (now >= next_flush_) {  // a killed node loses at most half a second of rows
+      feedback_log_->flush();
+      next_flush_ = now + kNanosPerMilli * 500;
+    }
   }
 
   void stop() noexcept override {
     if (thread_.joinable()) {
       // Decelerate to hold before leaving (at most 0.5 s).
+      requested_stop_ = true;
       loop_->requestStop();
       for (int i = 0; i < 500; ++i) {
         const auto s = loop_->state();
@@ -93,12 +133,16 @@ class ServoComponent final : public Component {
     }
     stopDrives();
     if (candump_) candump_->close();
+    if (feedback_log_) {
+      drainFeedback();
+      feedback_log_->flush();
+    }
   }
 
   void report(std::ostream& out) const override {
     if (!loop_) return;
     const auto& c = loop_->stats().counters;
-    const auto wake = loop_->stats().wake_latency.summary();
+    const auto wake = wake_latency_.summary();
     const auto period = loop_->stats().period.summary();
     out << fmt::format(
         "servo: {} cycles, state {}, enabled after {:.1f} ms, missed TPDOs {}, late {}, overruns "
@@ -106,11 +150,37 @@ class ServoComponent final : public Component {
         "{:.1f} us max {:.1f} us\n",
         c.cycles, servo::toString(loop_->state()),
         loop_->enabledAt() ? toSeconds(loop_->enabledAt() - loop_->startupBegan()) * 1e3 : 0.0,
-        c.missed_tpdos, c.late_tpdos, c.overruns, period.p50 * 1e-3, period.p99 * 1e-3,
-        period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
+        c.missed_tpdos, c.late_tpdos, overruns_.load(std::memory_order_relaxed), period.p50 * 1e-3,
+        period.p99 * 1e-3, period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
     if (loop_->stopReport().reason != servo::StopReason::none &&
         loop_->stopReport().reason != servo::StopReason::requested)
       out << loop_->describeStop() << "\n";
+    if (feedback_log_)
+      out << fmt::format("servo: feedback log {} rows to {} ({} dropped, {} write errors)\n",
+                         feedback_log_->rows(), feedback_log_->path(), feedback_ring_->dropped(),
+                         feedback_log_->errors());
+  }
+
+  void reportJson(std::ostream& out) const override {
+    out << fmt::format(R"("can": {{"bus": "{}", "interface": "{}")", config_.bus,
+                       config_.bus == "sim" ? "in-process simulated bus" : config_.interface);
+    if (loop_) {
+      const auto& c = loop_->stats().counters;
+      const auto period = loop_->stats().period.summary();
+      const auto wake = wake_latency_.summary();
+      const auto& stop = loop_->stopReport();
+      out << fmt::format(
+          R"(, "state": "{}", "cycles": {}, "missed_tpdos": {}, "late_tpdos": {}, "overruns": {}, )"
+          R"("stop_reason": "{}", "period_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
+          R"("wake_latency_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
+          R"("feedback_rows": {}, "feedback_dropped": {})",
+          servo::toString(loop_->state()), c.cycles, c.missed_tpdos, c.late_tpdos,
+          overruns_.load(std::memory_order_relaxed), servo::toString(stop.reason),
+          period.p50 * 1e-3, period.p99 * 1e-3, period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3,
+          wake.max * 1e-3, feedback_log_ ? feedback_log_->rows() : 0,
+          feedback_ring_ ? feedback_ring_->dropped() : 0);
+    }
+    out << "}";
   }
 
  private:
@@ -145,6 +215,44 @@ class ServoComponent final : public Component {
 #endif
   }
 
+  // ServoLoop::run() (absolute 3 ms grid on CLOCK_MONOTONIC, lost periods
+  // skipped, not caught up) plus the feedback row after each cycle: the loop
+  // has no per-cycle hook, and the row must be taken on this thread.
+  void runLoop() noexcept {
+    const Nanos period = config_.period;
+    Nanos next = monotonicNow() + period;
+    while (!stop_.load(std::memory_order_relaxed)) {
+      sleepUntil(next);
+      const Nanos woke = monotonicNow();
+      wake_latency_.add(woke - next);
+      if (woke - next > period) {
+        const Nanos lost = (woke - next) / period;
+        overruns_.fetch_add(static_cast<std::uint64_t>(lost), std::memory_order_relaxed);
+        next += lost * period;
+      }
+      loop_->cycle(next);
+      if (feedback_ring_ && loop_->enabledAt() != 0) {
+        FeedbackRow row;
+        row.t = woke;
+        for (std::size_t i = 0; i < config_.joint_count; ++i) row.q[i] = loop_->drive(i).actual_rad;
+        row.r = loop_->commanded();
+        feedback_ring_->push(row);
+      }
+      next += period;
+    }
+  }
+
+  void drainFeedback() noexcept {
+    FeedbackRow row;
+    const std::size_t n = config_.joint_count;
+    while (feedback_ring_->pop(row)) {
+      feedback_log_->append("{}", row.t);
+      for (std::size_t i = 0; i < n; ++i) feedback_log_->append(",{:.7f}", row.q[i]);
+      for (std::size_t i = 0; i < n; ++i) feedback_log_->append(",{:.7f}", row.r[i]);
+      feedback_log_->endRow();
+    }
+  }
+
   void stopDrives() noexcept {
     drives_stop_ = true;
     if (drives_thread_.joinable()) drives_thread_.join();
@@ -165,13 +273,19 @@ class ServoComponent final : public Component {
   std::unique_ptr<servo::ServoLoop> loop_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> drives_stop_{false};
+  std::atomic<bool> requested_stop_{false};
   std::thread thread_;
   std::thread drives_thread_;
+  std::unique_ptr<CsvLog> feedback_log_;
+  std::unique_ptr<SpscRing<FeedbackRow>> feedback_ring_;
+  servo::SampleRing wake_latency_{1 << 16};
+  std::atomic<std::uint64_t> overruns_{0};
+  Nanos next_flush_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<Component> makeServoComponent(const ServoOptions& options) {
+std::unique_ptr<ServoComponentApi> makeServoComponent(const ServoOptions& options) {
   return std::make_unique<ServoComponent>(options);
 }
 

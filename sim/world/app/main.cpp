@@ -2,9 +2,13 @@
 //   world_sim serve --config config/world.yaml --out out/rally
 //       draws the serves and writes their truth (serves.csv, truth.csv) for
 //       the synthetic cameras and for scoring
-//   world_sim score --config config/world.yaml --truth out/rally --joints feedback.csv
+//   world_sim score --config config/world.yaml --truth out/rally --joints joints.csv
+//   world_sim score ... --feedback feedback.csv [--world-epoch F | --epoch-ns N]
+//                       [--motion-stats stats.json] [--ball-log ball.csv]
 //       evaluates the racket-ball contact of every serve from the logged drive
-//       feedback, prints the rally summary, writes outcomes.csv and PNG plots
+//       feedback (a world-clock joint log, or motion_node's logs moved onto
+//       the world clock: docs/world.md), prints the rally summary, writes
+//       outcomes.csv and PNG plots
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -13,10 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "tt/core/config.hpp"
 #include "tt/core/log.hpp"
 #include "tt/kinematics/arm_model.hpp"
+#include "tt/world/motion_logs.hpp"
 #include "tt/world/rally_plot.hpp"
 #include "tt/world/scoring.hpp"
 #include "tt/world/truth_file.hpp"
@@ -45,47 +51,115 @@ int runServe(const WorldConfig& config, const std::string& out_dir) {
   return 0;
 }
 
-void writeOutcomes(const std::string& path, const std::vector<ServeOutcome>& outcomes) {
+struct ScoreInputs {
+  std::string truth_dir;
+  std::string joints_path;    ///< world-clock joint log, or
+  std::string feedback_path;  ///< motion_node --feedback-log
+  std::string world_epoch_path;
+  std::int64_t epoch_ns = 0;  ///< motion-clock time of world t = 0 (with --epoch-ns)
+  bool have_epoch_ns = false;
+  std::string stats_path;
+  std::string ball_log_path;
+  std::string out_dir;
+  int plot_serve = -1;
+};
+
+// Per serve from the ball log: observations and plans in the serve's window.
+struct ServeActivity {
+  int observations = 0;
+  int plans = 0;
+};
+
+void writeOutcomes(const std::string& path, const std::vector<ServeOutcome>& outcomes,
+                   const std::vector<ServeActivity>& activity) {
   std::ofstream out(path);
   out << "serve,reachable,feedback,hit,contact_t_s,intercept_error_m,return,landing_x,landing_y,"
-         "landing_error_m,closest_approach_m\n";
+         "landing_error_m,closest_approach_m,observations,plans\n";
   for (const auto& o : outcomes) {
     const auto& h = o.contact.hit;
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6f}\n", o.serve, int(o.reachable),
+    const auto index = static_cast<std::size_t>(o.serve);
+    const std::string seen =
+        index < activity.size()
+            ? fmt::format("{},{}", activity[index].observations, activity[index].plans)
+            : std::string(",");
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6f},{}\n", o.serve, int(o.reachable),
                        int(o.has_feedback), int(o.hit()), h ? fmt::format("{:.6f}", h->t) : "",
                        h ? fmt::format("{:.6f}", h->offset) : "",
                        o.ret ? toString(o.ret->result) : "",
                        o.ret ? fmt::format("{:.4f}", o.ret->landing.position.x()) : "",
                        o.ret ? fmt::format("{:.4f}", o.ret->landing.position.y()) : "",
                        o.returned() ? fmt::format("{:.4f}", o.ret->landing_error) : "",
-                       o.contact.closest_approach);
+                       o.contact.closest_approach, seen);
   }
 }
 
-int runScore(const WorldConfig& config, const std::string& truth_dir,
-             const std::string& joints_path, const std::string& out_dir, int plot_serve) {
+// The motion-clock time of world t = 0 (motion_logs.hpp explains the mapping).
+std::int64_t motionEpoch(const ScoreInputs& in, const std::optional<MotionStats>& stats) {
+  if (in.have_epoch_ns) return in.epoch_ns;
+  const std::string path = in.world_epoch_path.empty()
+                               ? (fs::path(in.truth_dir) / "world_epoch_ns.txt").string()
+                               : in.world_epoch_path;
+  const std::int64_t vision_epoch = readWorldEpoch(path);
+  const std::int64_t offset = stats ? stats->producer_clock_offset_ns : 0;
+  spdlog::info(
+      "world t = 0 at {} ns on the vision clock ({}), clock offset {} ns -> {} ns on "
+      "the motion clock",
+      vision_epoch, path, offset, vision_epoch - offset);
+  return vision_epoch - offset;
+}
+
+int runScore(const WorldConfig& config, const ScoreInputs& in) {
   const auto arm = tt::kinematics::ArmModel::loadFile(config.robot_config_path);
-  const auto serves = readServes((fs::path(truth_dir) / "serves.csv").string());
-  const auto joints = readJointLog(joints_path);
+  const auto serves = readServes((fs::path(in.truth_dir) / "serves.csv").string());
+  std::optional<MotionStats> stats;
+  if (!in.stats_path.empty()) stats = readMotionStats(in.stats_path);
+  std::vector<JointSample> joints, reference;
+  std::vector<BallLogRow> ball_log;
+  std::int64_t epoch = 0;
+  if (!in.feedback_path.empty() || !in.ball_log_path.empty()) epoch = motionEpoch(in, stats);
+  if (!in.feedback_path.empty()) {
+    auto log = readFeedbackLog(in.feedback_path, epoch);
+    joints = std::move(log.measured);
+    reference = std::move(log.reference);
+  } else {
+    joints = readJointLog(in.joints_path);
+  }
+  if (!in.ball_log_path.empty()) ball_log = readBallLog(in.ball_log_path, epoch);
   spdlog::info("scoring {} serves against {} joint samples from {}", serves.size(), joints.size(),
-               joints_path);
-  fs::create_directories(out_dir);
+               in.feedback_path.empty() ? in.joints_path : in.feedback_path);
+  fs::create_directories(in.out_dir);
 
   std::vector<ServeOutcome> outcomes;
+  std::vector<ServeActivity> activity;
   for (const auto& serve : serves) {
     outcomes.push_back(scoreServe(config, arm, serve, joints));
+    if (!in.ball_log_path.empty()) {
+      ServeActivity a;
+      for (const auto& r :
+           ballLogWindow(ball_log, serve.launch.t, serve.launch.t + config.serve_interval_s)) {
+        a.observations += r.kind == BallLogKind::kObservation ? 1 : 0;
+        a.plans += r.kind == BallLogKind::kPlan ? 1 : 0;
+      }
+      activity.push_back(a);
+    }
     if ((serve.index + 1) % 10 == 0) {
       spdlog::info("scored {}/{} serves", serve.index + 1, serves.size());
     }
   }
-  writeOutcomes((fs::path(out_dir) / "outcomes.csv").string(), outcomes);
+  writeOutcomes((fs::path(in.out_dir) / "outcomes.csv").string(), outcomes, activity);
   const auto summary = summarize(outcomes);
-  const std::string text = formatSummary(summary);
-  std::ofstream(fs::path(out_dir) / "summary.txt") << text;
+  std::string text = formatSummary(summary);
+  if (!in.ball_log_path.empty()) {
+    int observed = 0;
+    for (const auto& a : activity) observed += a.observations > 0 ? 1 : 0;
+    text += fmt::format("serves with observations         {:5d}\n", observed);
+  }
+  if (stats) text += formatMotionStats(*stats);
+  std::ofstream(fs::path(in.out_dir) / "summary.txt") << text;
   std::cout << text;
 
   // Plot the requested serve, or the first one with a contact (else serve 0).
-  int chosen = plot_serve;
+  int chosen = in.plot_serve;
   if (chosen < 0) {
     chosen = 0;
     for (const auto& o : outcomes) {
@@ -98,10 +172,13 @@ int runScore(const WorldConfig& config, const std::string& truth_dir,
   if (chosen < static_cast<int>(serves.size())) {
     const auto& serve = serves[static_cast<std::size_t>(chosen)];
     const auto& outcome = outcomes[static_cast<std::size_t>(chosen)];
+    const double begin = serve.launch.t;
+    const double end = begin + config.serve_interval_s;
     RallyPlotData plot;
     plot.serve = chosen;
     plot.target = config.target;
-    plot.joints = jointWindow(joints, serve.launch.t, serve.launch.t + config.serve_interval_s);
+    plot.joints = jointWindow(joints, begin, end);
+    plot.joint_reference = jointWindow(reference, begin, end);
     plot.racket = racketTrack(arm, plot.joints);
     const double until =
         outcome.contact.hit ? outcome.contact.hit->t - serve.launch.t : config.truth_duration_s;
@@ -111,7 +188,13 @@ int runScore(const WorldConfig& config, const std::string& truth_dir,
       plot.ball_return = sampleFlight(config.ball.model, outcome.contact.hit->ball_out, 0.004,
                                       config.return_flight_limit_s, true);
     }
-    for (const auto& png : writeRallyPlots(plot, out_dir, fmt::format("serve_{:03d}", chosen))) {
+    plot.true_stroke = serve.at_stroke_plane;
+    for (const auto& r : ballLogWindow(ball_log, begin, end)) {
+      if (r.kind != BallLogKind::kObservation) continue;
+      if (r.position) plot.observed.emplace_back(r.t, *r.position);
+      if (r.stroke && r.stroke_t) plot.predicted.push_back({r.t, *r.stroke_t, *r.stroke});
+    }
+    for (const auto& png : writeRallyPlots(plot, in.out_dir, fmt::format("serve_{:03d}", chosen))) {
       spdlog::info("plot {}", png);
     }
   }
@@ -137,17 +220,36 @@ int main(int argc, char** argv) {
 
   auto* score =
       app.add_subcommand("score", "evaluate the contacts from the drive feedback and summarise");
-  std::string truth_dir = "out/rally";
-  std::string joints_path;
+  ScoreInputs in;
+  in.truth_dir = "out/rally";
   std::string score_out;
-  int plot_serve = -1;
-  score->add_option("--truth", truth_dir, "folder written by 'world_sim serve'")
+  score->add_option("--truth", in.truth_dir, "folder written by 'world_sim serve'")
       ->check(CLI::ExistingDirectory);
-  score->add_option("--joints", joints_path, "joint feedback log (t_s,q1..q7)")
-      ->required()
+  auto* joints_opt =
+      score->add_option("--joints", in.joints_path, "joint log on the world clock (t_s,q1..q7)")
+          ->check(CLI::ExistingFile);
+  auto* feedback_opt =
+      score
+          ->add_option("--feedback", in.feedback_path,
+                       "motion_node --feedback-log (t_ns,q1..q7[,r1..r7], motion clock)")
+          ->check(CLI::ExistingFile);
+  joints_opt->excludes(feedback_opt);
+  score
+      ->add_option("--world-epoch", in.world_epoch_path,
+                   "vision_node's world_epoch_ns.txt (default: <truth>/world_epoch_ns.txt)")
+      ->check(CLI::ExistingFile);
+  score->add_option("--epoch-ns", in.epoch_ns,
+                    "motion-clock time (ns) of world t = 0 (instead of --world-epoch)");
+  score
+      ->add_option("--motion-stats", in.stats_path,
+                   "motion_node --stats-json: clock offset, latency per stage, CAN bus")
+      ->check(CLI::ExistingFile);
+  score
+      ->add_option("--ball-log", in.ball_log_path,
+                   "motion_node --ball-log: observed and predicted paths for the plots")
       ->check(CLI::ExistingFile);
   score->add_option("--out", score_out, "output folder (default: the truth folder)");
-  score->add_option("--plot-serve", plot_serve, "serve to plot (default: the first hit)")
+  score->add_option("--plot-serve", in.plot_serve, "serve to plot (default: the first hit)")
       ->check(CLI::NonNegativeNumber);
 
   CLI11_PARSE(app, argc, argv);
@@ -160,8 +262,13 @@ int main(int argc, char** argv) {
     if (*serve) {
       return runServe(config, out_dir);
     }
-    return runScore(config, truth_dir, joints_path, score_out.empty() ? truth_dir : score_out,
-                    plot_serve);
+    if (in.joints_path.empty() && in.feedback_path.empty()) {
+      spdlog::error("score needs --joints or --feedback");
+      return 2;
+    }
+    in.have_epoch_ns = score->count("--epoch-ns") > 0;
+    in.out_dir = score_out.empty() ? in.truth_dir : score_out;
+    return runScore(config, in);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

@@ -73,6 +73,31 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
       }
       joints << '\n';
     }
+    std::ofstream reference(base + "_reference.dat");
+    reference << "# t r1..r7\n";
+    for (const auto& j : data.joint_reference) {
+      reference << fmt::format("{:.6f}", j.t);
+      for (int i = 0; i < tt::kinematics::kJointCount; ++i) {
+        reference << fmt::format(" {:.6f}", j.q[i]);
+      }
+      reference << '\n';
+    }
+    std::ofstream observed(base + "_observed.dat");
+    observed << "# t x y z\n";
+    for (const auto& [t, p] : data.observed) {
+      observed << fmt::format("{:.6f} {:.6f} {:.6f} {:.6f}\n", t, p.x(), p.y(), p.z());
+    }
+    std::ofstream predicted(base + "_predicted.dat");
+    predicted << "# t_obs x y z t_stroke err_y_mm err_z_mm err_t_ms\n";
+    for (const auto& p : data.predicted) {
+      const auto& truth = data.true_stroke;
+      predicted << fmt::format(
+          "{:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {} {} {}\n", p.t, p.stroke.x(), p.stroke.y(),
+          p.stroke.z(), p.stroke_t,
+          truth ? fmt::format("{:.3f}", 1e3 * (p.stroke.y() - truth->position.y())) : "NaN",
+          truth ? fmt::format("{:.3f}", 1e3 * (p.stroke.z() - truth->position.z())) : "NaN",
+          truth ? fmt::format("{:.3f}", 1e3 * (p.stroke_t - truth->t)) : "NaN");
+    }
     std::ofstream marks(base + "_marks.dat");
     marks << "# x y z (contact, then target)\n";
     if (data.contact) {
@@ -84,7 +109,8 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
     marks << fmt::format("\n\n{:.6f} {:.6f} 0\n", data.target.x(), data.target.y());
   }
   // gnuplot has trouble with empty data files: give it a NaN row.
-  for (const char* suffix : {"_return.dat", "_racket.dat", "_joints.dat", "_truth.dat"}) {
+  for (const char* suffix : {"_return.dat", "_racket.dat", "_joints.dat", "_truth.dat",
+                             "_reference.dat", "_observed.dat", "_predicted.dat"}) {
     if (fs::file_size(base + suffix) < 16) {
       std::ofstream(base + suffix, std::ios::app) << "NaN NaN NaN NaN NaN NaN NaN NaN\n";
     }
@@ -112,7 +138,8 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
             "'{0}_racket.dat' u 2:4 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index "
             "0 u 1:3 w p "
             "pt 7 ps 1.5 t "
-            "'contact'\n",
+            "'contact', '{0}_observed.dat' u 2:4 w p pt 6 ps 0.6 t 'observed (vision)', "
+            "'{0}_predicted.dat' u 2:4 w p pt 2 ps 0.8 t 'predicted stroke point'\n",
             base)
      << "unset arrow\n"
      // Top view: the table outline and the net line.
@@ -128,14 +155,33 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
             "'{0}_racket.dat' u 2:3 w lp pt 1 ps 0.4 lw 1 t 'racket centre', '{0}_marks.dat' index "
             "0 u 1:2 w p "
             "pt 7 ps 1.5 t "
-            "'contact', '{0}_marks.dat' index 1 u 1:2 w p pt 6 ps 2 t 'target'\n",
+            "'contact', '{0}_marks.dat' index 1 u 1:2 w p pt 6 ps 2 t 'target', "
+            "'{0}_observed.dat' u 2:3 w p pt 6 ps 0.6 t 'observed (vision)', "
+            "'{0}_predicted.dat' u 2:3 w p pt 2 ps 0.8 t 'predicted stroke point'\n",
             base)
      << "unset object 1\nunset arrow\nset size noratio\nset autoscale\n"
      << fmt::format("set output '{}_joints.png'\n", base)
-     << fmt::format("set title \"serve {} measured joint positions\"\n", data.serve)
+     << fmt::format("set title \"serve {} joint positions: measured (solid), sent (dashed)\"\n",
+                    data.serve)
      << "set xlabel 't (s, world clock)'\nset ylabel 'q (rad)'\n"
-     << fmt::format("plot for [i=2:8] '{}_joints.dat' u 1:i w l lw 1.5 t sprintf('q%d', i-1)\n",
-                    base);
+     << fmt::format(
+            "plot for [i=2:8] '{0}_joints.dat' u 1:i w l lw 1.5 lc i-1 t sprintf('q%d', i-1), "
+            "for [i=2:8] '{0}_reference.dat' u 1:i w l dt 2 lw 1 lc i-1 notitle\n",
+            base);
+  const bool prediction_plot = !data.predicted.empty() && data.true_stroke.has_value();
+  if (prediction_plot) {
+    gp << fmt::format("set output '{}_prediction.png'\n", base)
+       << fmt::format(
+              "set title \"serve {} stroke-point prediction error against the true crossing "
+              "(t = {:.3f} s)\"\n",
+              data.serve, data.true_stroke->t)
+       << "set xlabel 'observation time (s, world clock)'\n"
+       << "set ylabel 'error (mm, ms)'\nset yrange [-60:60]\n"
+       << fmt::format(
+              "plot '{0}_predicted.dat' u 1:6 w lp pt 7 ps 0.5 t 'y (mm)', '' u 1:7 w lp pt 7 ps "
+              "0.5 t 'z (mm)', '' u 1:8 w lp pt 7 ps 0.5 t 'time (ms)'\n",
+              base);
+  }
   gp.close();
 
   const std::string command = "gnuplot '" + base + ".gp' 2>&1";
@@ -151,7 +197,9 @@ std::vector<std::string> writeRallyPlots(const RallyPlotData& data, const std::s
   if (::pclose(pipe) != 0) {
     throw std::runtime_error("gnuplot failed on " + base + ".gp: " + output);
   }
-  return {base + "_side.png", base + "_top.png", base + "_joints.png"};
+  std::vector<std::string> pngs = {base + "_side.png", base + "_top.png", base + "_joints.png"};
+  if (prediction_plot) pngs.push_back(base + "_prediction.png");
+  return pngs;
 }
 
 }  // namespace tt::world

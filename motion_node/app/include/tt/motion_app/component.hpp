@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ostream>
+#include <string>
 
 #include "tt/core/time.hpp"
 #include "tt/link/delivered.hpp"
@@ -21,6 +22,9 @@ class Component {
   virtual void poll(Nanos /*now*/) noexcept {}
   /// Periodic and final statistics, one or more lines.
   virtual void report(std::ostream& /*out*/) const {}
+  /// Final statistics as JSON object members (`"name": {...}`, no trailing
+  /// comma) for --stats-json; nothing if the component has none.
+  virtual void reportJson(std::ostream& /*out*/) const {}
   /// Once, after the link stopped.
   virtual void stop() noexcept {}
 };

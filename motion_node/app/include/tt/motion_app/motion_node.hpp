@@ -20,6 +20,7 @@ namespace tt::motion_app {
 struct MotionNodeSettings {
   link::ConsumerConfig link;
   std::string record_path;        ///< empty: no recording
+  std::string stats_json_path;    ///< empty: none; else the final statistics as JSON
   double duration_s = 0.0;        ///< 0: until stop is requested
   double stats_interval_s = 1.0;  ///< 0: only at exit
   int print_every = 25;           ///< print every Nth observation; 0: none
@@ -42,6 +43,8 @@ class MotionNode {
 
   /// Statistics lines (link, clock offset per producer, recorder, components).
   void report(std::ostream& out) const;
+  /// The same as one JSON object (link, producers, components' reportJson).
+  void reportJson(std::ostream& out) const;
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
 
  private:

@@ -24,6 +24,10 @@ struct CommandLine {
   std::string can_interface;  ///< empty: from can.yaml
   bool servo_test_trajectory = false;
   std::string candump_log;  ///< sim bus only
+  // Logs for scoring and plots (docs/world.md); empty: none.
+  std::string feedback_log;  ///< one row per servo cycle: t_ns, measured and sent joints
+  std::string ball_log;      ///< observations, predictions, plans, state changes
+  std::string stats_json;    ///< final statistics (link, pipeline latency, servo, CAN bus)
 };
 
 /// Parses argv; returns the exit code to use if it should not run (help, or

@@ -11,14 +11,22 @@
 
 namespace tt::motion_app {
 
+class ServoComponentApi;
+
 class PipelineComponentApi : public Component {
  public:
   [[nodiscard]] virtual servo::ReferenceSource& referenceSource() noexcept = 0;
+  /// The servo this pipeline feeds (must outlive it): on its safety stop the
+  /// pipeline goes to fault and plans nothing more (nullptr: none).
+  virtual void watchServo(const ServoComponentApi* servo) noexcept = 0;
 };
 
 /// Loads <config_dir>/{pipeline,ball,strokes,robot}.yaml; throws
-/// tt::config::ConfigError for bad configuration.
+/// tt::config::ConfigError for bad configuration. `ball_log` (empty: none):
+/// a CSV of every observation with the pipeline's prediction at that time,
+/// its plans and its state changes (docs/world.md, "motion_node's logs").
 std::unique_ptr<PipelineComponentApi> makePipelineComponent(const std::string& config_dir,
-                                                            const Clock& clock);
+                                                            const Clock& clock,
+                                                            const std::string& ball_log = {});
 
 }  // namespace tt::motion_app

@@ -22,9 +22,20 @@ struct ServoOptions {
   /// References from outside (the ball pipeline; must outlive the component);
   /// nullptr: hold, or the test trajectory.
   servo::ReferenceSource* source = nullptr;
+  /// One row per servo cycle (t_ns,q1..qN,r1..rN: measured and sent joint
+  /// positions); empty: none. Rows leave the servo thread through a
+  /// preallocated ring and are written by the run loop.
+  std::string feedback_log;
+};
+
+class ServoComponentApi : public Component {
+ public:
+  /// From any thread: the loop stopped on its own (a safety stop: missing
+  /// TPDO, drive fault, ...), not on request.
+  [[nodiscard]] virtual bool safetyStopped() const noexcept = 0;
 };
 
 /// Throws tt::config::ConfigError for bad configuration (at construction).
-std::unique_ptr<Component> makeServoComponent(const ServoOptions& options);
+std::unique_ptr<ServoComponentApi> makeServoComponent(const ServoOptions& options);
 
 }  // namespace tt::motion_app
