@@ -71,6 +71,35 @@ TEST(ServoSim, StartupFromPowerOnToOperationEnabledForSevenDrives) {
   EXPECT_EQ(log[start_at + 1].id, 0x080U);
 }
 
+TEST(ServoSim, CycleTimeIsSampledEveryNthCycleAndTheCycleIsUnchanged) {
+  // servo.cycle_time_every_cycles: the CPU-time statistic costs two clock
+  // reads, a system call each under user-mode Linux; sampling must not change
+  // what goes on the bus.
+  ServoConfig every = defaultConfig();
+  ServoConfig sampled = every;
+  sampled.cycle_time_every = 4;
+  auto source_a = JointTrajectoryStreamer::testTrajectory(every);
+  auto source_b = JointTrajectoryStreamer::testTrajectory(sampled);
+  ServoRig a(every, emulatorFor(every), source_a);
+  ServoRig b(sampled, emulatorFor(sampled), source_b);
+  ASSERT_TRUE(a.loop().configure().ok);
+  ASSERT_TRUE(b.loop().configure().ok);
+  constexpr int kCycles = 200;
+  for (int i = 0; i < kCycles; ++i) {
+    a.cycle();
+    b.cycle();
+  }
+  EXPECT_EQ(a.loop().stats().compute.size(), static_cast<std::size_t>(kCycles));
+  EXPECT_EQ(b.loop().stats().compute.size(), static_cast<std::size_t>(kCycles / 4));
+  ASSERT_EQ(b.loop().state(), ServoState::running) << b.loop().describeStop();
+  // The same frames in the same order from the SYNCs on (SDO timing differs
+  // only in stamps, which Frame equality ignores).
+  const auto& la = a.log();
+  const auto& lb = b.log();
+  ASSERT_EQ(la.size(), lb.size());
+  for (std::size_t k = 0; k < la.size(); ++k) EXPECT_EQ(la[k], lb[k]) << "frame " << k;
+}
+
 TEST(ServoSim, TwoSecondTrajectoryIsFollowedWithinBound) {
   const ServoConfig config = defaultConfig();
   auto source = JointTrajectoryStreamer::testTrajectory(config);

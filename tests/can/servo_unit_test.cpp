@@ -50,6 +50,7 @@ TEST(ServoConfig, DefaultsLoadWithLimitsFromTheArmModel) {
   EXPECT_EQ(c.bus, "sim");
   EXPECT_EQ(c.period, 3 * kNanosPerMilli);
   EXPECT_EQ(c.lead_cycles, 3);
+  EXPECT_EQ(c.cycle_time_every, 1);
   ASSERT_EQ(c.joint_count, 7U);
   for (std::size_t i = 0; i < 7; ++i) {
     EXPECT_EQ(c.joints[i].node_id, i + 1);
@@ -80,6 +81,10 @@ TEST(ServoConfig, ErrorsNameKeyAndValue) {
   EXPECT_NE(loadModified("limits_file: robot.yaml", "limits_file: nosuch.yaml").find("nosuch.yaml"),
             std::string::npos);
   EXPECT_EQ(loadModified("amplitude_rad: 0.2", "amplitude_rad: 0.3"), "");
+  EXPECT_NE(loadModified("cycle_time_every_cycles: 1", "cycle_time_every_cycles: 0")
+                .find("cycle_time_every_cycles"),
+            std::string::npos);
+  EXPECT_EQ(loadModified("  cycle_time_every_cycles: 1\n", ""), "");  // optional
 }
 
 ServoConfig limiterConfig() {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 namespace tt::can {
 namespace {
 
@@ -30,6 +32,14 @@ TEST(SocketCanBus, ClosedBusRefusesIo) {
   Frame f;
   EXPECT_EQ(bus.send(Frame::make(0x80, {})), BusErrc::closed);
   EXPECT_EQ(bus.receive(f, 0), BusErrc::closed);
+  std::array<Frame, 4> frames{};
+  std::size_t n = 9;
+  EXPECT_EQ(bus.sendBatch(frames, n), BusErrc::closed);
+  EXPECT_EQ(n, 0U);
+  EXPECT_EQ(bus.receiveBatch(frames, 0, n), BusErrc::closed);
+  EXPECT_EQ(bus.receiveBlocking(frames, n), BusErrc::closed);
+  EXPECT_EQ(n, 0U);
+  EXPECT_EQ(bus.receiveBufferBytes(), 0);
 }
 
 }  // namespace
