@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "tt/rally/rally.hpp"
 
@@ -57,6 +58,19 @@ TEST(PipelineClosedLoop, AStrokeBeyondTheLimitsLeavesTheArmAtReady) {
   EXPECT_FALSE(run.outcome.hit());
   for (const auto& j : run.joints)
     for (int k = 0; k < 7; ++k) ASSERT_NEAR(j.q[k], sim.arm().ready()[k], 2e-3);
+}
+
+TEST(PipelineClosedLoop, FeasibilityMapMarksTheForehandRegionAndNotTheFarSide) {
+  const RallySim sim(settings());
+  const std::string map = feasibilityMap(sim, 4);
+  // Row z = 0.35 m: the 6th row after the two header lines; its cells
+  // follow "  0.35  ", column c at y = -0.2 + 0.05 c.
+  const auto at = map.find("  0.35  ");
+  ASSERT_NE(at, std::string::npos) << map;
+  const std::string row = map.substr(at + 8, 23);
+  EXPECT_EQ(row[15], '#') << map;  // y = 0.55 m, where the serves go
+  EXPECT_NE(row[0], '#') << map;   // y = -0.20 m, left of the shoulder: a backhand
+  EXPECT_EQ(map.find("feasible: 0 "), std::string::npos) << map;
 }
 
 }  // namespace

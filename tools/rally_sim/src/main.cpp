@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
       ->transform([](std::string s) { return std::to_string(std::stod(s) * 1e-3); })
       ->default_str("10");
   app.add_option("--noise-seed", settings.noise_seed, "seed of the observation noise");
+  bool map = false;
+  app.add_flag("--feasibility-map", map,
+               "print where on the stroke plane the configured stroke is feasible, then exit");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "log the pipeline's state transitions");
   CLI11_PARSE(app, argc, argv);
@@ -32,6 +35,10 @@ int main(int argc, char** argv) {
   try {
     tt::rally::RallySim sim(settings);
     if (serves == 0) serves = sim.world().serve_count;
+    if (map) {
+      std::printf("%s", tt::rally::feasibilityMap(sim, serves).c_str());
+      return 0;
+    }
     std::vector<tt::world::ServeOutcome> outcomes;
     for (int i = first; i < first + serves; ++i) {
       const tt::rally::ServeRun run = sim.play(i);

@@ -12,9 +12,12 @@
 #include "tt/can/sim_bus.hpp"
 #include "tt/drive_sim/emulator.hpp"
 #include "tt/drive_sim/emulator_config.hpp"
+#include "tt/geometry/euler_zyz.hpp"
 #include "tt/kinematics/forward_kinematics.hpp"
+#include "tt/kinematics/joint_stroke.hpp"
 #include "tt/servo/servo_config.hpp"
 #include "tt/servo/servo_loop.hpp"
+#include "tt/strike/return_planner.hpp"
 #include "tt/strike/stroke_patterns.hpp"
 #include "tt/world/scoring.hpp"
 
@@ -220,6 +223,75 @@ ServeRun RallySim::play(int index) const {
   run.plan_latency_median_s = toSeconds(pipe.latency().plan.summary().p50);
   run.outcome = world::scoreServe(world_, arm_, serve, run.joints);
   return run;
+}
+
+std::string feasibilityMap(const RallySim& sim, int serves) {
+  const pipeline::PipelineConfig& pc = sim.pipelineConfig();
+  const pipeline::PipelineModels& models = sim.models();
+  const strike::ReturnPlanner planner(models.ball.model, models.ball.racket, models.strokes);
+  ball::Vec3 incoming = ball::Vec3::Zero();
+  for (int i = 0; i < serves; ++i)
+    incoming += world::planServe(sim.world(), i).at_stroke_plane.velocity / serves;
+  const kinematics::Matrix3 ready = kinematics::readyRacketPose(sim.arm()).linear();
+  kinematics::Vector3 ready_euler;
+  (void)geometry::zyzFromRotation(ready, ready_euler);
+  kinematics::JointTrajectory traj(static_cast<std::size_t>(pc.trajectory_capacity));
+  kinematics::JointStrokeWorkspace ws;
+  std::string out = fmt::format(
+      "stroke plane x = {:.2f} m, pattern {}, incoming ({:.2f}, {:.2f}, {:.2f}) m/s; "
+      "'#' feasible, '+' within 1.5 x the limits, '.' beyond, 'x' no IK, ' ' no return plan\n",
+      sim.world().serve.stroke_plane_x, strike::toString(pc.pattern), incoming.x(), incoming.y(),
+      incoming.z());
+  out += "  rows: z (m) above the table; columns: y = -0.20, -0.15, ..., 0.90 m\n";
+  int feasible = 0;
+  int cells = 0;
+  for (int r = 0; r < 12; ++r) {
+    const double z = 0.6 - 0.05 * r;
+    out += fmt::format("  {:.2f}  ", z);
+    for (int c = 0; c < 23; ++c) {
+      const double y = -0.2 + 0.05 * c;
+      ball::BallState b;
+      b.position = ball::Vec3(sim.world().serve.stroke_plane_x, y, z);
+      b.velocity = incoming;
+      strike::PlanRequest rq;
+      rq.incoming = b;
+      rq.target = pc.target;
+      rq.pattern = pc.pattern;
+      const strike::StrikePlan p = planner.plan(rq);
+      ++cells;
+      if (p.status != strike::PlanStatus::kOk) {
+        out += ' ';
+        continue;
+      }
+      kinematics::StrokeRequest sr;
+      sr.stroke_time = pc.approach_time_s;
+      sr.backswing_time = pc.backswing_time_s;
+      sr.position = p.racket_position;
+      (void)geometry::zyzFromRotationNear(
+          kinematics::nearestFaceRotation(p.racket_rotation, ready, true), ready_euler,
+          sr.euler_zyz);
+      sr.linear_velocity = p.racket_velocity;
+      sr.angular_velocity = p.racket_angular_velocity;
+      const kinematics::Result res =
+          kinematics::planJointStroke(sim.arm(), models.joint_stroke, ws, sr, traj);
+      const auto& d = ws.diagnostics;
+      const double use = std::max(d.peak_velocity_ratio, d.peak_acceleration_ratio);
+      char mark = '.';
+      if (d.ik != kinematics::Result::Ok) {
+        mark = 'x';
+      } else if (res == kinematics::Result::Ok) {
+        mark = '#';
+        ++feasible;
+      } else if (!d.position_limit && use <= 1.5) {
+        mark = '+';
+      }
+      out += mark;
+    }
+    out += '\n';
+  }
+  out += fmt::format("feasible: {} of {} cells (y -0.2..0.9 m, z 0.05..0.6 m, step 0.05 m)\n",
+                     feasible, cells);
+  return out;
 }
 
 std::string describe(const ServeRun& r) {

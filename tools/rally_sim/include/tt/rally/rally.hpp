@@ -62,6 +62,7 @@ class RallySim {
   /// Overrides (for tuning or tests) before play().
   pipeline::PipelineConfig& pipelineConfig() noexcept { return pipeline_config_; }
   pipeline::PipelineModels& models() noexcept { return models_; }
+  [[nodiscard]] const pipeline::PipelineModels& models() const noexcept { return models_; }
 
   /// Plays serve `index` of the world's serve plan.
   ServeRun play(int index) const;
@@ -73,6 +74,14 @@ class RallySim {
   pipeline::PipelineConfig pipeline_config_;
   pipeline::PipelineModels models_;
 };
+
+/// Where on the stroke plane this arm can play the configured pattern: for
+/// stroke points on a y-z grid (step 5 cm) with the mean incoming velocity of
+/// the first `serves` serves, the return plan and the first stroke plan the
+/// pipeline makes (approach_time_s, backswing_time_s, from rest at ready).
+/// One text row per z: '#' feasible, '+' within 1.5 x the joint limits, '.'
+/// beyond, 'x' no IK solution, ' ' no return plan; with the share of '#'.
+std::string feasibilityMap(const RallySim& sim, int serves);
 
 /// The summary line of one serve (for progress output).
 std::string describe(const ServeRun& run);
