@@ -291,6 +291,37 @@ TEST(BallEstimator, RestartAtABounceTheModelGotWrongKeepsTheBounce) {
   EXPECT_EQ(est.prediction().status, te::PredictionStatus::kOk);
 }
 
+TEST(BallEstimator, RestartAfterABounceTooWeakInTheModelKeepsTheBounce) {
+  // The model's bounce happens on time but is far too weak: the old track
+  // has counted it and rises slowly when the track restarts on the fast
+  // rising ball. The bounce must be counted once.
+  const tb::BallConfig c = defaults();
+  tb::BallModel truth_model = c.model;
+  truth_model.bounce.linear.k = Vec3(0.68, 0.72, -0.95);
+  tb::BallModel est_model = c.model;
+  est_model.bounce.linear.k = Vec3(0.68, 0.72, -0.05);
+  tb::BallState serve;
+  for (std::uint64_t seed = 1; seed < 100; ++seed) {
+    serve = tb::generateServe(c.model, c.serve, seed);
+    serve.spin.setZero();
+    if (tb::isValidServe(truth_model, c.serve, serve)) {
+      break;
+    }
+  }
+  ASSERT_TRUE(tb::isValidServe(truth_model, c.serve, serve));
+  const tb::BallState truth = trueStroke(truth_model, serve, c.estimator.stroke_plane_x);
+  const auto traj = tb::sampleTrajectory(truth_model, serve, 125.0, truth.t - 0.06);
+  tt::testing::ObservationNoise noise;
+  noise.sigma_m = 0.001;
+  te::BallEstimator est(est_model, c.estimator);
+  for (const auto& o : tt::testing::observe(traj, noise, 6)) {
+    (void)est.update(o.obs);
+  }
+  ASSERT_GE(est.estimate().restarts, 1U) << "the bounce mismatch must force a restart";
+  EXPECT_EQ(est.estimate().robot_bounces, 1);
+  EXPECT_EQ(est.prediction().status, te::PredictionStatus::kOk);
+}
+
 TEST(BallEstimator, NonFiniteAndOutOfOrderObservationsAreIgnored) {
   const tb::BallConfig c = defaults();
   te::BallEstimator est(c.model, c.estimator);

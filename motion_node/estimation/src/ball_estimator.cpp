@@ -114,10 +114,11 @@ void BallEstimator::propagate(double t) noexcept {
 void BallEstimator::carryBounces(const ball::BallState& old, int old_bounces,
                                  int old_robot_bounces) noexcept {
   // The usual cause of a restart within a flight is a bounce that came
-  // earlier or harder than the model said: the old track was falling onto
-  // the table and the new one rises from near it. It is the same ball, so it
-  // keeps the bounces seen and gains this one (else the prediction would
-  // wait for a bounce that already happened). Any other restart is a new ball.
+  // earlier or harder than the model said: the new track rises from near the
+  // table where the old one was. It is the same ball, so it keeps the
+  // bounces seen, plus this one if the old track had not bounced yet (it was
+  // still falling); else the prediction would wait for a bounce that already
+  // happened. Any other restart is a new ball.
   const ball::BallState& now = estimate_.state;
   const double r = model_.table.ball_radius;
   const bool same_ball = (now.position - old.position).norm() < kSameBallDistance;
@@ -125,11 +126,12 @@ void BallEstimator::carryBounces(const ball::BallState& old, int old_bounces,
       old.position.z() < r + kBounceWindowHeight && now.position.z() < r + kBounceWindowHeight;
   const bool over_table = std::abs(now.position.x()) <= model_.table.halfLength() &&
                           std::abs(now.position.y()) <= model_.table.halfWidth();
-  if (!(same_ball && low && over_table && old.velocity.z() < 0.0 && now.velocity.z() > 0.0)) {
+  if (!(same_ball && low && over_table && now.velocity.z() > 0.0)) {
     return;
   }
-  estimate_.bounces = old_bounces + 1;
-  estimate_.robot_bounces = old_robot_bounces + (now.position.x() > 0.0 ? 1 : 0);
+  const bool counted = old.velocity.z() >= 0.0;  // the model's bounce came first
+  estimate_.bounces = old_bounces + (counted ? 0 : 1);
+  estimate_.robot_bounces = old_robot_bounces + (!counted && now.position.x() > 0.0 ? 1 : 0);
 }
 
 void BallEstimator::remember(const Observation& obs) noexcept {
