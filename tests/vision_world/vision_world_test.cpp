@@ -158,6 +158,8 @@ TEST(VisionWorldTest, ObservationsCsvCarriesWorldTime) {
   const RunReport r = runVision(o);
   ASSERT_FALSE(r.source_error) << r.error;
   EXPECT_EQ(r.pairing.pairs, 75U);  // --duration: 0.6 s at 125 fps
+  ASSERT_EQ(r.per_serve.size(), 1U);
+  EXPECT_EQ(r.per_serve[0].observations, r.observations.size());
   const auto lines = readLines(o.observations_out);
   ASSERT_EQ(lines.size(), r.observations.size() + 1);
   EXPECT_EQ(lines[0],

@@ -205,9 +205,15 @@ RunReport runVision(const AppOptions& options) {
     const Nanos now = monotonicNow();
     if (!options.quiet && now - last_progress > 2 * kNanosPerSecond) {
       last_progress = now;
-      fmt::print(stderr, "vision_node: {} pairs, {} observations, {:.1f} s\n",
+      fmt::print(stderr, "vision_node: {} pairs, {} observations, {:.1f} s",
                  pipeline.counts().pairs, pipeline.counts().observations,
                  toSeconds(now - wall_start));
+      if (report.world_epoch) {
+        // The world time of the last pair tells where in the rally we are.
+        fmt::print(stderr, ", world t {:.1f} s",
+                   toSeconds(pair.capture_time - *report.world_epoch));
+      }
+      fmt::print(stderr, "\n");
     }
   }
   assembler.flush();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -153,6 +154,11 @@ SourceBundle makeSource(const AppOptions& options, const camera::StereoRig& rig)
   }
   if (options.duration_s > 0.0) {
     duration = options.duration_s;
+    // Serves launched after the cut are not part of this session.
+    auto& w = bundle.serve_windows;
+    w.erase(std::remove_if(w.begin(), w.end(),
+                           [duration](const ServeWindow& s) { return s.start_s >= duration; }),
+            w.end());
   }
   auto source = std::make_unique<synthetic_stereo::SyntheticStereoSource>(
       rig, render, std::move(paths), duration, options.realtime, monotonicNow());
