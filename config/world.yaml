@@ -31,11 +31,11 @@ world:
     # A launcher aimed at the robot's forehand, like a training robot serves
     # to one region: launch box behind and above the opponent's end line
     # (x < -1.37), right of the midline. With the headings below, the balls
-    # cross the stroke plane at y 0.48-0.64 m and mostly 0.25-0.40 m above the
-    # table, where this arm's push stroke is feasible (docs/pipeline.md; the
-    # arm's shoulder is at y 0.1, z 0.63).
+    # cross the stroke plane at y 0.52-0.65 m and mostly 0.25-0.40 m above the
+    # table, where this arm's push stroke is feasible (docs/pipeline.md,
+    # tt_rally_sim --feasibility-map; the shoulder is at y 0.1, z 0.63).
     x: [-1.55, -1.40]
-    y: [0.20, 0.28]
+    y: [0.24, 0.32]
     z: [0.45, 0.55]
     # A medium-paced ball (m/s) aimed up over the net: it bounces near the
     # middle of the robot's half and rises to the stroke plane.

@@ -186,7 +186,9 @@ void Pipeline::plan(const estimation::Observation& obs, Nanos entered, Nanos est
   // counted back from the strike, so one sample falls exactly on it.
   const Nanos dt = fromSeconds(stroke_settings_.clik.period);
   const Nanos earliest = estimated + fromSeconds(config_.replan_delay_s);
-  const bool moving = have_plan_ && executing_ != nullptr && plan_start_ <= earliest;
+  // (A plan that has ended holds ready at rest: a new ball starts from rest.)
+  const bool moving =
+      have_plan_ && executing_ != nullptr && plan_start_ <= earliest && earliest < plan_end_;
   Nanos start =
       moving ? earliest : std::max(earliest, strike_at - fromSeconds(config_.approach_time_s));
   start = strike_at - ((strike_at - start) / dt) * dt;
