@@ -17,7 +17,7 @@
 #
 #   scripts/main_job.sh [--serves N] [--seed S] [--out DIR] [--netns]
 #                       [--can auto|sim|vcan] [--rt-priority P|none] [--port P]
-#                       [--plot-serve I]
+#                       [--tpdo-missing-cycles N] [--plot-serve I]
 #
 # --serves N     serves (default 50; one every serve_interval_s of config/world.yaml)
 # --seed S       world seed (default: config/world.yaml's)
@@ -29,6 +29,11 @@
 #                default 50 where permitted, as on the robot's motion PC;
 #                none: ordinary scheduling, so a loaded host delays TPDOs and the
 #                servo's safety stop may end the play)
+# --tpdo-missing-cycles N  consecutive missing TPDOs that stop the arm, in
+#                motion_node's config copy (default 3; config/can.yaml ships 1
+#                for real drives: emulated drives in a process that shares 2
+#                loaded cores with the cameras' renderer are sometimes late; the
+#                summary reports every missed TPDO)
 # Binaries come from $TT_BUILD_DIR (default build/release); this script
 # builds nothing (scripts/demo.sh builds, then calls it).
 set -euo pipefail
@@ -43,6 +48,7 @@ can_mode=auto
 port=47800
 plot_serve=""
 rt_priority=50
+tpdo_missing=3
 while [ $# -gt 0 ]; do
   case "$1" in
     --serves) serves=${2:?--serves needs a number}; shift 2 ;;
@@ -53,12 +59,14 @@ while [ $# -gt 0 ]; do
     --port) port=${2:?--port needs a number}; shift 2 ;;
     --plot-serve) plot_serve=${2:?--plot-serve needs a serve index}; shift 2 ;;
     --rt-priority) rt_priority=${2:?--rt-priority needs 1..99 or none}; shift 2 ;;
-    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
+    --tpdo-missing-cycles) tpdo_missing=${2:?--tpdo-missing-cycles needs a number}; shift 2 ;;
+    -h|--help) sed -n '2,38p' "$0"; exit 0 ;;
     *) echo "main_job: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ "$serves" =~ ^[1-9][0-9]*$ ]] || { echo "main_job: --serves '$serves' is not a positive integer" >&2; exit 2; }
 [ -z "$seed" ] || [[ "$seed" =~ ^[0-9]+$ ]] || { echo "main_job: --seed '$seed' is not a non-negative integer" >&2; exit 2; }
+[[ "$tpdo_missing" =~ ^[1-9][0-9]*$ ]] || { echo "main_job: --tpdo-missing-cycles '$tpdo_missing' is not a positive integer" >&2; exit 2; }
 [[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -ge 1 ] && [ "$port" -le 65535 ] ||
   { echo "main_job: --port '$port' is not a port number" >&2; exit 2; }
 case "$can_mode" in auto|sim|vcan) ;; *) echo "main_job: --can '$can_mode': auto, sim or vcan" >&2; exit 2 ;; esac
@@ -111,7 +119,13 @@ interval=$(sed -n 's/^  serve_interval_s: *\([0-9.]*\).*/\1/p' config/world.yaml
 
 # Two network namespaces: motion_node listens on the motion side's address,
 # its allowlist holds the vision side's; each side gets its config folder.
-motion_config=config
+# motion_node's config: a copy with the TPDO tolerance of --tpdo-missing-cycles.
+motion_config=$out/config-motion
+rm -rf "$motion_config"
+cp -r config "$motion_config"
+sed -i "s/^  tpdo_missing_cycles: .*/  tpdo_missing_cycles: $tpdo_missing/" "$motion_config/can.yaml"
+grep -q "^  tpdo_missing_cycles: $tpdo_missing\$" "$motion_config/can.yaml" ||
+  { echo "main_job: cannot set servo.tpdo_missing_cycles in $motion_config/can.yaml" >&2; exit 1; }
 vision_config=config
 motion_host=127.0.0.1
 run_motion=()
@@ -122,10 +136,8 @@ if [ "$netns" = 1 ]; then
     { cat "$logs/netns.log" >&2; echo "main_job: --netns: scripts/netns_pair.sh up failed" >&2; exit 1; }
   netns_up=1
   motion_host=10.77.0.2
-  motion_config=$out/config-motion
   vision_config=$out/config-vision
-  rm -rf "$motion_config" "$vision_config"
-  cp -r config "$motion_config"
+  rm -rf "$vision_config"
   cp -r config "$vision_config"
   sed -i -e "s/^    listen_address: .*/    listen_address: $motion_host/" \
     -e "s|^    allowlist: .*|    allowlist: [10.77.0.1/32]|" "$motion_config/link.yaml"
@@ -177,7 +189,7 @@ echo "main_job: [1/5] world_sim serve"
 motion_can=(--can-bus sim)
 if [ "$can_bus" = vcan0 ]; then
   echo "main_job: [2/5] drive_emulator on vcan0"
-  start drive_emulator "${rt[@]}" "$emulator" --config config/drive_emulator.yaml --interface vcan0 --status-period 10
+  start drive_emulator "${rt[@]}" "$emulator" --config "$motion_config/drive_emulator.yaml" --interface vcan0 --status-period 10
   sleep 0.5
   check_alive
   motion_can=(--can-bus socketcan --can-if vcan0)
@@ -185,7 +197,7 @@ else
   echo "main_job: [2/5] no vcan0: the drives are emulated inside motion_node (--can-bus sim)"
 fi
 
-echo "main_job: [3/5] motion_node --pipeline on $motion_host:$port ($scheduling)"
+echo "main_job: [3/5] motion_node --pipeline on $motion_host:$port ($scheduling, stop after $tpdo_missing missing TPDOs)"
 start motion_node "${run_motion[@]}" "${rt[@]}" "$motion" --config-dir "$motion_config" --port "$port" --pipeline \
   "${motion_can[@]}" --print-every 0 --stats-interval 10 \
   --feedback-log "$out/feedback.csv" --ball-log "$out/ball_log.csv" --stats-json "$out/motion_stats.json"

@@ -151,7 +151,7 @@ TEST_F(MainJob, SummaryCountsThreeServesAndNamesTheBusAndTheLatencyStages) {
   // The end is a requested stop; the one safety stop excused is a late TPDO
   // of the emulated drives on a host too loaded for the 3 ms cycle (timing,
   // not logic: the shipped can.yaml stops on the first missing TPDO).
-  EXPECT_TRUE(stats.stop_reason == "requested" || stats.stop_reason == "TPDO missing")
+  EXPECT_TRUE(stats.stop_reason == "stop requested" || stats.stop_reason == "TPDO missing")
       << stats.stop_reason;
   EXPECT_GT(stats.feedback_rows, 0U);
   EXPECT_LE(stats.feedback_rows, stats.servo_cycles);  // one per cycle once enabled

@@ -1,6 +1,8 @@
 #include "tt/motion_app/servo_component.hpp"
 
 #include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -199,6 +201,15 @@ class ServoComponent final : public ServoComponentApi {
     emulator_ = std::make_unique<drive_sim::DriveEmulator>(emu_config, *drives_ep_);
     emulator_->powerOn(monotonicNow());
     drives_thread_ = std::thread([this] {
+      // The emulated drives stand for hardware that never waits behind the
+      // master: under SCHED_FIFO (e.g. chrt) they run one priority above it.
+      int policy = 0;
+      sched_param param{};
+      if (pthread_getschedparam(pthread_self(), &policy, &param) == 0 && policy == SCHED_FIFO &&
+          param.sched_priority < sched_get_priority_max(SCHED_FIFO)) {
+        ++param.sched_priority;
+        pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      }
       can::Frame f;
       while (!drives_stop_.load(std::memory_order_relaxed)) {
         const auto ec = drives_ep_->receive(f, 200 * kNanosPerMicro);

@@ -192,7 +192,10 @@ int runScore(const WorldConfig& config, const ScoreInputs& in) {
     for (const auto& r : ballLogWindow(ball_log, begin, end)) {
       if (r.kind != BallLogKind::kObservation) continue;
       if (r.position) plot.observed.emplace_back(r.t, *r.position);
-      if (r.stroke && r.stroke_t) plot.predicted.push_back({r.t, *r.stroke_t, *r.stroke});
+      // Predictions made before the crossing (after it the estimate is no longer updated).
+      if (r.stroke && r.stroke_t && r.t < *r.stroke_t) {
+        plot.predicted.push_back({r.t, *r.stroke_t, *r.stroke});
+      }
     }
     for (const auto& png : writeRallyPlots(plot, in.out_dir, fmt::format("serve_{:03d}", chosen))) {
       spdlog::info("plot {}", png);

@@ -214,9 +214,9 @@ std::string formatMotionStats(const MotionStats& s) {
   std::string out;
   out += fmt::format("CAN bus                         {} ({})\n",
                      s.can_bus.empty() ? "none" : s.can_bus, s.can_interface);
-  out +=
-      fmt::format("servo                           {} cycles, missed TPDOs {}, state {}, stop {}\n",
-                  s.servo_cycles, s.missed_tpdos, s.servo_state, s.stop_reason);
+  out += fmt::format(
+      "servo                           {} cycles, missed TPDOs {}, state {}, stop reason: {}\n",
+      s.servo_cycles, s.missed_tpdos, s.servo_state, s.stop_reason);
   out += fmt::format(
       "pipeline                        {} observations, {} tracked, {} plans, {} "
       "struck\n",
