@@ -69,8 +69,9 @@ int run(int argc, char** argv) {
   if (!nodes.empty()) {
     std::vector<tt::drive_sim::DriveConfig> kept;
     for (const auto& d : config.drives) {
-      for (int n : nodes)
+      for (int n : nodes) {
         if (d.node_id == n) kept.push_back(d);
+      }
     }
     if (kept.size() != nodes.size()) {
       std::fprintf(stderr, "drive_emulator: --nodes names a node that is not in the config\n");
@@ -177,8 +178,9 @@ int run(int argc, char** argv) {
                  d.counters().frames_sent, d.counters().send_errors, d.counters().sdo_requests);
   }
   if (receive_errors > 0) spdlog::warn("{} receive errors", receive_errors);
-  if (send_errors > 0)
+  if (send_errors > 0) {
     spdlog::warn("{} failed batch sends, {} frames dropped", send_errors, tx.dropped());
+  }
   return 0;
 }
 

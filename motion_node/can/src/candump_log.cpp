@@ -88,22 +88,27 @@ void CandumpWriter::close() noexcept {
 }
 
 std::optional<LoggedFrame> parseCandumpLine(std::string_view line, std::string* error) {
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' '))
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) {
     line.remove_suffix(1);
-  if (line.size() < 4 || line.front() != '(')
+  }
+  if (line.size() < 4 || line.front() != '(') {
     return fail(error, "expected '(seconds.micros)' at the start");
+  }
   const auto close = line.find(')');
   const auto dot = line.find('.');
-  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close)
+  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) {
     return fail(error, "timestamp is not '(seconds.micros)'");
+  }
   unsigned long long sec = 0;
   unsigned long usec = 0;
   const char* b = line.data();
-  if (std::from_chars(b + 1, b + dot, sec).ptr != b + dot)
+  if (std::from_chars(b + 1, b + dot, sec).ptr != b + dot) {
     return fail(error, "timestamp seconds are not a number");
+  }
   const std::string_view frac = line.substr(dot + 1, close - dot - 1);
-  if (frac.size() != 6 || std::from_chars(frac.data(), frac.data() + 6, usec).ptr != frac.end())
+  if (frac.size() != 6 || std::from_chars(frac.data(), frac.data() + 6, usec).ptr != frac.end()) {
     return fail(error, "timestamp needs exactly 6 digits of microseconds");
+  }
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return fail(error, "missing interface name");
   rest.remove_prefix(1);
@@ -114,8 +119,9 @@ std::optional<LoggedFrame> parseCandumpLine(std::string_view line, std::string* 
   std::string_view text = rest.substr(space + 1);
   const auto hash = text.find('#');
   if (hash == std::string_view::npos) return fail(error, "frame has no '#'");
-  if (hash != 3 && hash != 8)
+  if (hash != 3 && hash != 8) {
     return fail(error, "identifier must have 3 (standard) or 8 (extended) hex digits");
+  }
   std::uint32_t id = 0;
   for (std::size_t i = 0; i < hash; ++i) {
     const int v = hexValue(text[i]);
@@ -134,10 +140,11 @@ std::optional<LoggedFrame> parseCandumpLine(std::string_view line, std::string* 
   std::string_view data = text.substr(hash + 1);
   if (!data.empty() && (data.front() == 'R' || data.front() == 'r')) {
     f.rtr = true;
-    if (data.size() == 2 && data[1] >= '0' && data[1] <= '8')
+    if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
       f.dlc = static_cast<std::uint8_t>(data[1] - '0');
-    else if (data.size() != 1)
+    } else if (data.size() != 1) {
       return fail(error, "remote frame has trailing characters");
+    }
   } else {
     for (std::size_t i = 0; i < data.size();) {
       if (data[i] == '.') {  // candump's optional byte separators
@@ -168,9 +175,12 @@ std::vector<LoggedFrame> readCandumpFile(const std::string& path) {
     if (line.find_first_not_of(" \r\t") == std::string::npos) continue;
     std::string why;
     auto parsed = parseCandumpLine(line, &why);
-    if (!parsed)
-      throw std::runtime_error("candump log " + path + ":" + std::to_string(number) + ": " + why +
-                               " in '" + line + "'");
+    if (!parsed) {
+      std::string message = "candump log ";
+      message.append(path).append(":").append(std::to_string(number)).append(": ");
+      message.append(why).append(" in '").append(line).append("'");
+      throw std::runtime_error(message);
+    }
     frames.push_back(std::move(*parsed));
   }
   return frames;

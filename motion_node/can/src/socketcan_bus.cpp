@@ -52,8 +52,9 @@ void SocketCanBus::close() noexcept {
 std::error_code SocketCanBus::open(const SocketCanOptions& options) noexcept {
   close();
   options_ = options;
-  if (options.interface.empty() || options.interface.size() >= IFNAMSIZ)
+  if (options.interface.empty() || options.interface.size() >= IFNAMSIZ) {
     return BusErrc::interface_not_found;
+  }
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) return lastError();
   ifreq ifr{};
@@ -333,10 +334,11 @@ std::error_code SocketCanBus::receiveInto(std::span<Frame> out, int flags,
   // EINTR (a signal during a blocking wait) counts as a timeout, so the
   // caller sees its stop flag now rather than after the socket timeout.
   const int r = ::recvmmsg(fd_, msgs, static_cast<unsigned>(n), flags, nullptr);
-  if (r < 0)
+  if (r < 0) {
     return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR
                ? make_error_code(BusErrc::timeout)
                : lastError();
+  }
   if (r == 0) return BusErrc::timeout;
   std::error_code result;
   for (std::size_t i = 0; i < static_cast<std::size_t>(r); ++i) {
@@ -357,8 +359,9 @@ std::error_code SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
 void SocketCanBus::noteErrorFrame(const Frame& f) noexcept {
   counters_.error_frames.fetch_add(1, std::memory_order_relaxed);
   if (f.id & CAN_ERR_BUSOFF) {
-    if (state_.exchange(ControllerState::bus_off) != ControllerState::bus_off)
+    if (state_.exchange(ControllerState::bus_off) != ControllerState::bus_off) {
       counters_.bus_off.fetch_add(1, std::memory_order_relaxed);
+    }
     return;
   }
   if (f.id & CAN_ERR_RESTARTED) {
@@ -367,14 +370,16 @@ void SocketCanBus::noteErrorFrame(const Frame& f) noexcept {
   }
   if ((f.id & CAN_ERR_CRTL) && f.dlc > 1) {
     const std::uint8_t ctrl = f.data[1];
-    if (ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE))
+    if (ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) {
       state_.store(ControllerState::passive, std::memory_order_relaxed);
-    else if (ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING))
+    } else if (ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) {
       state_.store(ControllerState::warning, std::memory_order_relaxed);
-    else if (ctrl & CAN_ERR_CRTL_ACTIVE)
+    } else if (ctrl & CAN_ERR_CRTL_ACTIVE) {
       state_.store(ControllerState::active, std::memory_order_relaxed);
-    if (ctrl & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW))
+    }
+    if (ctrl & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW)) {
       counters_.dropped.fetch_add(1, std::memory_order_relaxed);
+    }
   }
 }
 

@@ -90,8 +90,9 @@ int run(int argc, char** argv) {
       const std::error_code ec = bus.receiveBatch(frames, 0, count);
       for (std::size_t k = 0; k < count; ++k) writer.write(frames[k]);
       if (ec && ec != tt::can::BusErrc::timeout && ec != tt::can::BusErrc::error_frame &&
-          ec != tt::can::BusErrc::bus_off)
+          ec != tt::can::BusErrc::bus_off) {
         ++receive_errors;
+      }
       if (count < frames.size()) return;
     }
   };

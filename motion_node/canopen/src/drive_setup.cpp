@@ -20,10 +20,12 @@ bool mapPdo(SdoClient& sdo, std::uint16_t comm, std::uint16_t map, std::uint32_t
   };
   if (!ok(sdo.write<std::uint32_t>(comm, 1, cob_id | kCobInvalid))) return false;
   if (!ok(sdo.write<std::uint8_t>(map, 0, 0))) return false;
-  for (std::size_t i = 0; i < N; ++i)
+  for (std::size_t i = 0; i < N; ++i) {
     if (!ok(sdo.write<std::uint32_t>(map, static_cast<std::uint8_t>(i + 1),
-                                     entries[i].mappingValue())))
+                                     entries[i].mappingValue()))) {
       return false;
+    }
+  }
   if (!ok(sdo.write<std::uint8_t>(map, 0, static_cast<std::uint8_t>(N)))) return false;
   if (!ok(sdo.write<std::uint8_t>(comm, 2, 1))) return false;  // synchronous, every SYNC
   return ok(sdo.write<std::uint32_t>(comm, 1, cob_id));

@@ -169,9 +169,10 @@ std::error_code SdoClient::request(const can::Frame& req, can::Frame& resp, std:
       continue;
     }
     if (f.id == cob::sdoTx(node_) && !f.extended && !f.rtr) {
-      if (f.dlc != 8)
+      if (f.dlc != 8) {
         return protocolError(index, sub, op, abort_code::kBadCommand,
                              fmt::format("got a response of {} bytes, not 8", f.dlc));
+      }
       resp = f;
       return {};
     }
@@ -195,7 +196,7 @@ std::error_code SdoClient::checkAbort(const can::Frame& resp, std::uint16_t inde
 
 std::error_code SdoClient::download(std::uint16_t index, std::uint8_t sub,
                                     std::span<const std::uint8_t> data) {
-  static constexpr const char* op = "write";
+  static constexpr const char* kOp = "write";
   last_abort_ = 0;
   can::Frame req = can::Frame::make(cob::sdoRx(node_), {0, 0, 0, 0, 0, 0, 0, 0});
   putMux(req, index, sub);
@@ -209,11 +210,12 @@ std::error_code SdoClient::download(std::uint16_t index, std::uint8_t sub,
     can::putU32(&req.data[4], static_cast<std::uint32_t>(data.size()));
   }
   can::Frame resp;
-  if (auto ec = request(req, resp, index, sub, op)) return ec;
-  if (auto ec = checkAbort(resp, index, sub, op)) return ec;
-  if ((resp.data[0] >> 5) != kScsInitiateDownload || !sameMux(resp, index, sub))
-    return protocolError(index, sub, op, abort_code::kBadCommand,
+  if (auto ec = request(req, resp, index, sub, kOp)) return ec;
+  if (auto ec = checkAbort(resp, index, sub, kOp)) return ec;
+  if ((resp.data[0] >> 5) != kScsInitiateDownload || !sameMux(resp, index, sub)) {
+    return protocolError(index, sub, kOp, abort_code::kBadCommand,
                          fmt::format("unexpected initiate response 0x{:02X}", resp.data[0]));
+  }
   if (expedited) return {};
   std::uint8_t toggle = 0;
   for (std::size_t pos = 0; pos < data.size();) {
@@ -223,14 +225,16 @@ std::error_code SdoClient::download(std::uint16_t index, std::uint8_t sub,
     seg.data[0] = static_cast<std::uint8_t>(kCcsDownloadSegment | (toggle << 4) |
                                             ((7 - chunk) << 1) | (last ? 1 : 0));
     std::copy_n(data.begin() + static_cast<std::ptrdiff_t>(pos), chunk, seg.data.begin() + 1);
-    if (auto ec = request(seg, resp, index, sub, op)) return ec;
-    if (auto ec = checkAbort(resp, index, sub, op)) return ec;
-    if ((resp.data[0] >> 5) != kScsDownloadSegment)
-      return protocolError(index, sub, op, abort_code::kBadCommand,
+    if (auto ec = request(seg, resp, index, sub, kOp)) return ec;
+    if (auto ec = checkAbort(resp, index, sub, kOp)) return ec;
+    if ((resp.data[0] >> 5) != kScsDownloadSegment) {
+      return protocolError(index, sub, kOp, abort_code::kBadCommand,
                            fmt::format("unexpected segment response 0x{:02X}", resp.data[0]));
-    if (((resp.data[0] >> 4) & 1) != toggle)
-      return protocolError(index, sub, op, abort_code::kToggleBit,
+    }
+    if (((resp.data[0] >> 4) & 1) != toggle) {
+      return protocolError(index, sub, kOp, abort_code::kToggleBit,
                            "segment response toggle bit not alternated");
+    }
     toggle ^= 1;
     pos += chunk;
   }
@@ -239,24 +243,25 @@ std::error_code SdoClient::download(std::uint16_t index, std::uint8_t sub,
 
 std::error_code SdoClient::upload(std::uint16_t index, std::uint8_t sub,
                                   std::span<std::uint8_t> out, std::size_t& size) {
-  static constexpr const char* op = "read";
+  static constexpr const char* kOp = "read";
   last_abort_ = 0;
   size = 0;
   can::Frame req = can::Frame::make(cob::sdoRx(node_), {kCcsInitiateUpload, 0, 0, 0, 0, 0, 0, 0});
   putMux(req, index, sub);
   can::Frame resp;
-  if (auto ec = request(req, resp, index, sub, op)) return ec;
-  if (auto ec = checkAbort(resp, index, sub, op)) return ec;
+  if (auto ec = request(req, resp, index, sub, kOp)) return ec;
+  if (auto ec = checkAbort(resp, index, sub, kOp)) return ec;
   const std::uint8_t cmd = resp.data[0];
-  if ((cmd >> 5) != kScsInitiateUpload || !sameMux(resp, index, sub))
-    return protocolError(index, sub, op, abort_code::kBadCommand,
+  if ((cmd >> 5) != kScsInitiateUpload || !sameMux(resp, index, sub)) {
+    return protocolError(index, sub, kOp, abort_code::kBadCommand,
                          fmt::format("unexpected initiate response 0x{:02X}", cmd));
+  }
   const bool expedited = (cmd & 0x2) != 0;
   const bool size_indicated = (cmd & 0x1) != 0;
   if (expedited) {
     const std::size_t n = size_indicated ? 4 - ((cmd >> 2) & 0x3) : 4;
     if (n > out.size()) {
-      noteError(index, sub, op, fmt::format("object has {} bytes, buffer {}", n, out.size()));
+      noteError(index, sub, kOp, fmt::format("object has {} bytes, buffer {}", n, out.size()));
       return SdoErrc::buffer_too_small;
     }
     std::copy_n(resp.data.begin() + 4, n, out.begin());
@@ -266,7 +271,8 @@ std::error_code SdoClient::upload(std::uint16_t index, std::uint8_t sub,
   const std::size_t announced = size_indicated ? can::getU32(&resp.data[4]) : 0;
   if (size_indicated && announced > out.size()) {
     sendAbort(index, sub, 0x05040005);  // out of memory
-    noteError(index, sub, op, fmt::format("object has {} bytes, buffer {}", announced, out.size()));
+    noteError(index, sub, kOp,
+              fmt::format("object has {} bytes, buffer {}", announced, out.size()));
     return SdoErrc::buffer_too_small;
   }
   std::uint8_t toggle = 0;
@@ -274,19 +280,21 @@ std::error_code SdoClient::upload(std::uint16_t index, std::uint8_t sub,
     can::Frame seg = can::Frame::make(
         cob::sdoRx(node_),
         {static_cast<std::uint8_t>(kCcsUploadSegment | (toggle << 4)), 0, 0, 0, 0, 0, 0, 0});
-    if (auto ec = request(seg, resp, index, sub, op)) return ec;
-    if (auto ec = checkAbort(resp, index, sub, op)) return ec;
+    if (auto ec = request(seg, resp, index, sub, kOp)) return ec;
+    if (auto ec = checkAbort(resp, index, sub, kOp)) return ec;
     const std::uint8_t c = resp.data[0];
-    if ((c >> 5) != kScsUploadSegment)
-      return protocolError(index, sub, op, abort_code::kBadCommand,
+    if ((c >> 5) != kScsUploadSegment) {
+      return protocolError(index, sub, kOp, abort_code::kBadCommand,
                            fmt::format("unexpected segment response 0x{:02X}", c));
-    if (((c >> 4) & 1) != toggle)
-      return protocolError(index, sub, op, abort_code::kToggleBit,
+    }
+    if (((c >> 4) & 1) != toggle) {
+      return protocolError(index, sub, kOp, abort_code::kToggleBit,
                            "segment toggle bit not alternated");
+    }
     const std::size_t n = 7 - ((c >> 1) & 0x7);
     if (size + n > out.size()) {
       sendAbort(index, sub, 0x05040005);
-      noteError(index, sub, op, fmt::format("object exceeds the buffer of {} bytes", out.size()));
+      noteError(index, sub, kOp, fmt::format("object exceeds the buffer of {} bytes", out.size()));
       return SdoErrc::buffer_too_small;
     }
     std::copy_n(resp.data.begin() + 1, n, out.begin() + static_cast<std::ptrdiff_t>(size));
@@ -295,7 +303,7 @@ std::error_code SdoClient::upload(std::uint16_t index, std::uint8_t sub,
     if (c & 0x1) break;
   }
   if (size_indicated && size != announced) {
-    noteError(index, sub, op, fmt::format("received {} bytes, announced {}", size, announced));
+    noteError(index, sub, kOp, fmt::format("received {} bytes, announced {}", size, announced));
     return SdoErrc::size_mismatch;
   }
   return {};

@@ -1,6 +1,7 @@
 #include "tt/servo/cycle_stats.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace tt::servo {
@@ -12,7 +13,7 @@ SampleRing::Summary SampleRing::summary() const {
   std::vector<Nanos> v(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(count_));
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+    return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
   };
   s.p50 = at(0.5);
   s.p99 = at(0.99);

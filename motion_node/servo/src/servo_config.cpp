@@ -37,8 +37,9 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
   const auto can = root.child("can");
   c.bus = can.getEnum("bus", {"sim", "socketcan"});
   c.interface = can.get<std::string>("interface");
-  if (c.interface.empty() || c.interface.size() > 15)
+  if (c.interface.empty() || c.interface.size() > 15) {
     can.fail("interface", "must be 1-15 characters");
+  }
   c.bitrate = can.get<double>("bitrate", 10e3, 1e6);
   c.bus_load_limit = can.get<double>("bus_load_limit", 0.05, 1.0);
   c.candump_log = can.get<std::string>("candump_log");
@@ -49,8 +50,9 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
   c.boot_timeout = fromMillis(co.get<double>("boot_timeout_ms", 1.0, 60000.0));
   c.heartbeat_period_ms = static_cast<std::uint16_t>(co.get<int>("heartbeat_period_ms", 1, 10000));
   c.heartbeat_timeout = fromMillis(co.get<double>("heartbeat_timeout_ms", 1.0, 60000.0));
-  if (c.heartbeat_timeout <= fromMillis(c.heartbeat_period_ms))
+  if (c.heartbeat_timeout <= fromMillis(c.heartbeat_period_ms)) {
     co.fail("heartbeat_timeout_ms", "must exceed heartbeat_period_ms");
+  }
   c.interpolation_period_ms =
       static_cast<std::uint8_t>(co.get<int>("interpolation_period_ms", 1, 255));
   c.enable_timeout_cycles = co.get<int>("enable_timeout_cycles", 5, 100000);
@@ -58,9 +60,10 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
 
   const auto sv = root.child("servo");
   c.period = fromMicros(sv.get<double>("period_us", 250.0, 100000.0));
-  if (c.period != fromMillis(c.interpolation_period_ms))
+  if (c.period != fromMillis(c.interpolation_period_ms)) {
     co.fail("interpolation_period_ms",
             "must equal servo.period_us (the drives interpolate over one cycle)");
+  }
   c.lead_cycles = sv.get<int>("lead_cycles", 0, 20);
   c.tpdo_wait = fromMicros(sv.get<double>("tpdo_wait_us", 10.0, 1e6));
   if (c.tpdo_wait >= c.period) sv.fail("tpdo_wait_us", "must be shorter than the servo period");
@@ -113,15 +116,18 @@ ServoConfig loadServoConfig(const std::string& can_yaml_path) {
     jc.scale.zero_offset_counts =
         j.get<std::int32_t>("zero_offset_counts", -1000000000, 1000000000);
     const auto it = limits.find(jc.name);
-    if (it == limits.end())
+    if (it == limits.end()) {
       j.fail("name", "has no joint of that name in " + c.limits_file + " (robot.joints[].name)");
+    }
     jc.min_rad = it->second.min;
     jc.max_rad = it->second.max;
     jc.max_velocity = it->second.velocity;
     jc.max_acceleration = it->second.acceleration;
     const double span = std::max(std::abs(jc.min_rad), std::abs(jc.max_rad));
-    if (std::abs(span * jc.scale.countsPerRadian()) + std::abs(jc.scale.zero_offset_counts) > 2.0e9)
+    if (std::abs(span * jc.scale.countsPerRadian()) + std::abs(jc.scale.zero_offset_counts) >
+        2.0e9) {
       j.fail("gear_ratio", "with encoder_counts_per_rev puts the joint range outside int32 counts");
+    }
   }
   root.finish();
   return c;

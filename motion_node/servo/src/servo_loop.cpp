@@ -61,8 +61,9 @@ std::string_view toString(StopReason r) noexcept {
 ServoLoop::ServoLoop(const ServoConfig& config, can::Bus& bus, ReferenceSource& source)
     : config_(config), bus_(bus), source_(source), limiter_(config) {
   joint_of_node_.fill(-1);
-  for (std::size_t i = 0; i < config_.joint_count; ++i)
+  for (std::size_t i = 0; i < config_.joint_count; ++i) {
     joint_of_node_[config_.joints[i].node_id] = static_cast<std::int8_t>(i);
+  }
 }
 
 void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noexcept {
@@ -100,8 +101,9 @@ void ServoLoop::cycle(Nanos now, Nanos begin) noexcept {
 
   drain(now);
   if (s != ServoState::stopped && s != ServoState::fault) {
-    if (const auto node = heartbeat_.firstTimedOut(now))
+    if (const auto node = heartbeat_.firstTimedOut(now)) {
       triggerStop(StopReason::heartbeat_timeout, jointOfNode(*node), config_.drive_fault_stop);
+    }
   }
   computeCommands(now);
   stop_sent_pending_ = false;
@@ -156,8 +158,9 @@ void ServoLoop::handleBusError(std::error_code ec, Nanos /*now*/) noexcept {
   ++stats_.counters.bus_errors;
   if (ec == can::BusErrc::bus_off || ec == can::BusErrc::closed) {
     const ServoState s = state();
-    if (s == ServoState::running || s == ServoState::enabling || s == ServoState::stopping)
+    if (s == ServoState::running || s == ServoState::enabling || s == ServoState::stopping) {
       triggerStop(StopReason::bus_error, -1, StopMode::quick_stop);
+    }
   }
 }
 
@@ -191,8 +194,9 @@ void ServoLoop::dispatch(const can::Frame& f, Nanos /*now*/, bool in_wait) noexc
     }
     case canopen::Service::heartbeat: {
       const auto st = heartbeat_.onFrame(f);
-      if (st == canopen::NmtState::boot_up && active && joint >= 0)
+      if (st == canopen::NmtState::boot_up && active && joint >= 0) {
         triggerStop(StopReason::node_reboot, joint, config_.drive_fault_stop);
+      }
       return;
     }
     case canopen::Service::emcy: {
@@ -255,8 +259,9 @@ void ServoLoop::computeCommands(Nanos now) noexcept {
         if (limiter_.decelerate()) state_.store(ServoState::stopped, std::memory_order_release);
       } else {
         bool all_stopped = true;
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n; ++i) {
           all_stopped = all_stopped && drives_[i].state != PowerState::operation_enabled;
+        }
         if (all_stopped) state_.store(ServoState::stopped, std::memory_order_release);
       }
       break;
@@ -282,9 +287,10 @@ void ServoLoop::sendCommands() noexcept {
   // one batch.
   tx_[0] = canopen::syncFrame();
   const std::size_t n = config_.joint_count;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     tx_[i + 1] = canopen::encodeRpdo(config_.joints[i].node_id,
                                      {drives_[i].controlword, drives_[i].target_counts});
+  }
   // A frame that fails is counted and skipped; the rest still go out.
   for (std::size_t at = 0; at < n + 1;) {
     std::size_t sent = 0;
@@ -340,8 +346,9 @@ void ServoLoop::checkFeedback(Nanos now) noexcept {
   }
   if (s == ServoState::enabling) {
     bool all = fresh_count_ == n;
-    for (std::size_t i = 0; i < n && all; ++i)
+    for (std::size_t i = 0; i < n && all; ++i) {
       all = drives_[i].state == PowerState::operation_enabled;
+    }
     if (all && report_.reason == StopReason::none) {
       enabled_cycle_ = cycle_;
       enabled_at_ = monotonicNow();
@@ -365,11 +372,12 @@ void ServoLoop::checkFeedback(Nanos now) noexcept {
     if (++enabling_cycles_ > static_cast<std::uint64_t>(config_.enable_timeout_cycles) &&
         report_.reason == StopReason::none) {
       int stuck = 0;
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i = 0; i < n; ++i) {
         if (drives_[i].state != PowerState::operation_enabled) {
           stuck = static_cast<int>(i);
           break;
         }
+      }
       report_.statusword = drives_[static_cast<std::size_t>(stuck)].statusword;
       triggerStop(StopReason::enable_timeout, stuck, StopMode::quick_stop);
       state_.store(ServoState::fault, std::memory_order_release);
@@ -377,8 +385,9 @@ void ServoLoop::checkFeedback(Nanos now) noexcept {
     return;
   }
   if (s != ServoState::running &&
-      !(s == ServoState::stopping && report_.mode == StopMode::decelerate))
+      !(s == ServoState::stopping && report_.mode == StopMode::decelerate)) {
     return;
+  }
   // Following error: the actual position at this SYNC against the reference
   // meant for this moment, which was sent lead_cycles ago.
   const std::size_t back = static_cast<std::size_t>(config_.lead_cycles);
@@ -412,11 +421,13 @@ void ServoLoop::triggerStop(StopReason reason, int joint, StopMode mode) noexcep
   report_.joint = joint;
   report_.node = joint >= 0 ? config_.joints[static_cast<std::size_t>(joint)].node_id : 0;
   report_.detected_cycle = cycle_;
-  if (joint >= 0 && report_.statusword == 0)
+  if (joint >= 0 && report_.statusword == 0) {
     report_.statusword = drives_[static_cast<std::size_t>(joint)].statusword;
+  }
   const ServoState s = state();
-  if (s == ServoState::running || s == ServoState::enabling)
+  if (s == ServoState::running || s == ServoState::enabling) {
     state_.store(ServoState::stopping, std::memory_order_release);
+  }
   stop_sent_pending_ = true;
 }
 

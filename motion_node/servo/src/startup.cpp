@@ -39,12 +39,13 @@ StartupResult ServoLoop::configure() {
     result.duration = monotonicNow() - startup_began_;
     return result;
   };
-  if (result.bus_load.load > config_.bus_load_limit)
+  if (result.bus_load.load > config_.bus_load_limit) {
     return fail(
         fmt::format("bus load {:.1f}% ({} bits per {:.1f} ms cycle with worst-case stuffing, plus "
                     "heartbeats, at {:.0f} kbit/s) exceeds can.bus_load_limit {:.1f}%",
                     100 * result.bus_load.load, result.bus_load.bits_per_cycle,
                     layout.cycle_s * 1e3, config_.bitrate / 1e3, 100 * config_.bus_load_limit));
+  }
 
   // Frames seen during start-up that are not the SDO answer being awaited.
   std::array<bool, canopen::kMaxNodeId + 1> booted{};
@@ -63,12 +64,14 @@ StartupResult ServoLoop::configure() {
   can::Frame f;
   while (!bus_.receive(f, 0)) onFrame(f);
   if (config_.reset_nodes) {
-    if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::reset_node, 0)))
+    if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::reset_node, 0))) {
       return fail("cannot send NMT reset: " + ec.message());
+    }
     const Nanos deadline = monotonicNow() + config_.boot_timeout;
     auto allBooted = [&] {
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i = 0; i < n; ++i) {
         if (!booted[config_.joints[i].node_id]) return false;
+      }
       return true;
     };
     while (!allBooted()) {
@@ -78,15 +81,19 @@ StartupResult ServoLoop::configure() {
       if (!ec) onFrame(f);
     }
     std::string missing;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!booted[config_.joints[i].node_id])
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!booted[config_.joints[i].node_id]) {
         missing += (missing.empty() ? "" : ", ") + jointName(config_, static_cast<int>(i));
-    if (!missing.empty())
+      }
+    }
+    if (!missing.empty()) {
       return fail(fmt::format("drive missing: {} sent no boot-up within {:.0f} ms after NMT reset",
                               missing, toSeconds(config_.boot_timeout) * 1e3));
+    }
   }
-  if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::enter_pre_operational, 0)))
+  if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::enter_pre_operational, 0))) {
     return fail("cannot send NMT pre-operational: " + ec.message());
+  }
 
   canopen::DriveSetupOptions options;
   options.heartbeat_period_ms = config_.heartbeat_period_ms;
@@ -121,10 +128,12 @@ StartupResult ServoLoop::configure() {
     }
   }
   const Nanos now = monotonicNow();
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     heartbeat_.expect(config_.joints[i].node_id, config_.heartbeat_timeout, now);
-  if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::start, 0)))
+  }
+  if (auto ec = bus_.send(canopen::nmtFrame(canopen::NmtCommand::start, 0))) {
     return fail("cannot send NMT start: " + ec.message());
+  }
   holdAtActual();
   state_.store(ServoState::enabling, std::memory_order_release);
   result.ok = true;
@@ -157,23 +166,26 @@ std::string ServoLoop::describeStop() const {
     default:
       break;
   }
-  if (r.joint >= 0)
+  if (r.joint >= 0) {
     s += fmt::format("; statusword 0x{:04X} ({})", r.statusword,
                      canopen::cia402::toString(canopen::cia402::decodeStatusword(r.statusword)));
+  }
   return s;
 }
 
 std::string applyRealtime(bool sched_fifo, int priority, bool lock_memory) {
   std::string errors;
-  if (lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+  if (lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     errors += fmt::format("mlockall: {} (needs CAP_IPC_LOCK or a larger memlock limit)",
                           std::strerror(errno));
+  }
   if (sched_fifo) {
     sched_param p{};
     p.sched_priority = priority;
-    if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0)
+    if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
       errors += fmt::format("{}SCHED_FIFO {}: {} (needs CAP_SYS_NICE or an rtprio limit)",
                             errors.empty() ? "" : "; ", priority, std::strerror(errno));
+    }
   }
   return errors;
 }

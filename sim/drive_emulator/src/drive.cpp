@@ -114,8 +114,9 @@ void Drive::buildDictionary(const DriveConfig& c) {
   od_.addNumber(0x1000, 0, u32, constant, 0x00020192, "device type: CiA 402 servo drive");
   od_.addNumber(0x1001, 0, u8, ro, 0, "error register", PdoMapping::tx);
   od_.addNumber(0x1003, 0, u8, rw, 0, "number of errors", PdoMapping::none, 0, 0);
-  for (std::uint8_t s = 1; s <= 4; ++s)
+  for (std::uint8_t s = 1; s <= 4; ++s) {
     od_.addNumber(0x1003, s, u32, ro, 0, "standard error field");
+  }
   od_.addNumber(0x1005, 0, u32, rw, 0x80, "COB-ID SYNC");
   od_.addString(0x1008, 0, constant, c.device_name, kMaxEntryBytes, "manufacturer device name");
   od_.addString(0x1009, 0, constant, "emulated", 16, "manufacturer hardware version");
@@ -335,8 +336,9 @@ void Drive::rebuildPdos() noexcept {
       const auto v = static_cast<std::uint32_t>(od_.get(map, s));
       p.objects[s - 1] =
           od_.findMutable(static_cast<std::uint16_t>(v >> 16), static_cast<std::uint8_t>(v >> 8));
-      if (p.objects[s - 1])
+      if (p.objects[s - 1]) {
         p.bytes = static_cast<std::uint8_t>(p.bytes + p.objects[s - 1]->capacity);
+      }
     }
   };
   for (std::uint16_t i = 0; i < kPdoCount; ++i) {

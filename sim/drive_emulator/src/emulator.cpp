@@ -39,14 +39,16 @@ DriveEmulator::DriveEmulator(const EmulatorConfig& config, can::Bus& bus) : bus_
 }
 
 Drive* DriveEmulator::find(std::uint8_t node) noexcept {
-  for (auto& d : drives_)
+  for (auto& d : drives_) {
     if (d->nodeId() == node) return d.get();
+  }
   return nullptr;
 }
 
 const Drive* DriveEmulator::find(std::uint8_t node) const noexcept {
-  for (const auto& d : drives_)
+  for (const auto& d : drives_) {
     if (d->nodeId() == node) return d.get();
+  }
   return nullptr;
 }
 

@@ -42,10 +42,12 @@ struct Frame {
   /// Frames are equal when what travels on the wire is equal (not the stamp).
   friend bool operator==(const Frame& a, const Frame& b) noexcept {
     if (a.id != b.id || a.dlc != b.dlc || a.extended != b.extended || a.rtr != b.rtr ||
-        a.error != b.error)
+        a.error != b.error) {
       return false;
-    for (std::uint8_t i = 0; i < a.dlc && i < 8; ++i)
+    }
+    for (std::uint8_t i = 0; i < a.dlc && i < 8; ++i) {
       if (a.data[i] != b.data[i]) return false;
+    }
     return true;
   }
 };

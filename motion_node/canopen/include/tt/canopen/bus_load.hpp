@@ -36,9 +36,10 @@ constexpr BusLoad computeBusLoad(const CyclicLayout& l) noexcept {
   b.bits_per_cycle = (l.sync ? frameBitsWorstCase(0) : 0U) +
                      static_cast<std::uint32_t>(l.nodes) *
                          (frameBitsWorstCase(l.rpdo_bytes) + frameBitsWorstCase(l.tpdo_bytes));
-  if (l.heartbeat_period_s > 0)
+  if (l.heartbeat_period_s > 0) {
     b.heartbeat_bits_per_cycle =
         l.nodes * static_cast<double>(frameBitsWorstCase(1)) * l.cycle_s / l.heartbeat_period_s;
+  }
   b.load = (b.bits_per_cycle + b.heartbeat_bits_per_cycle) / (l.bitrate * l.cycle_s);
   return b;
 }

@@ -94,9 +94,10 @@ class SdoClient {
       return SdoErrc::size_mismatch;
     }
     std::make_unsigned_t<T> u = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i)
+    for (std::size_t i = 0; i < sizeof(T); ++i) {
       u = static_cast<std::make_unsigned_t<T>>(
           u | (static_cast<std::make_unsigned_t<T>>(bytes[i]) << (8 * i)));
+    }
     value = static_cast<T>(u);
     return {};
   }

@@ -23,10 +23,10 @@ struct JointScale {
   /// wrap around to the other end of the range).
   [[nodiscard]] std::int32_t toCounts(double radians) const noexcept {
     const double c = std::nearbyint(radians * countsPerRadian()) + zero_offset_counts;
-    constexpr double lo = std::numeric_limits<std::int32_t>::min();
-    constexpr double hi = std::numeric_limits<std::int32_t>::max();
-    if (!(c >= lo)) return std::numeric_limits<std::int32_t>::min();  // also NaN
-    if (c > hi) return std::numeric_limits<std::int32_t>::max();
+    constexpr double kLo = std::numeric_limits<std::int32_t>::min();
+    constexpr double kHi = std::numeric_limits<std::int32_t>::max();
+    if (!(c >= kLo)) return std::numeric_limits<std::int32_t>::min();  // also NaN
+    if (c > kHi) return std::numeric_limits<std::int32_t>::max();
     return static_cast<std::int32_t>(c);
   }
   [[nodiscard]] constexpr double toRadians(std::int32_t counts) const noexcept {
