@@ -98,25 +98,23 @@ class MainJob : public ::testing::Test {
 fs::path MainJob::out_;
 CommandResult MainJob::result_;
 
-}  // namespace
-
-TEST_F(MainJob, RunsEveryProcessAndEndsWithTheSummaryAndPlots) {
-  ASSERT_EQ(result_.status, 0) << result_.output;
-  const auto& o = result_.output;
+void checkProcessesLogsAndPlots(const CommandResult& run, const fs::path& out) {
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto& o = run.output;
   EXPECT_NE(o.find("main_job: serve 3 of 3"), std::string::npos) << o;
   EXPECT_NE(o.find("=== rally summary"), std::string::npos) << o;
   EXPECT_NE(o.find("main_job: done"), std::string::npos) << o;
   // Each process left its log, and motion_node and vision_node really talked.
   for (const char* log : {"world_sim_serve", "motion_node", "vision_node", "world_sim_score"}) {
-    EXPECT_TRUE(fs::exists(out_ / "logs" / (std::string(log) + ".log"))) << log;
+    EXPECT_TRUE(fs::exists(out / "logs" / (std::string(log) + ".log"))) << log;
   }
-  const std::string motion = slurp(out_ / "logs/motion_node.log");
+  const std::string motion = slurp(out / "logs/motion_node.log");
   EXPECT_NE(motion.find("motion_node: listening"), std::string::npos) << motion;
   EXPECT_NE(motion.find("motion_node: final statistics"), std::string::npos) << motion;
   EXPECT_NE(motion.find("producer 'vision_node'"), std::string::npos) << motion;
   for (const char* png : {"_side.png", "_top.png", "_joints.png"}) {
     bool found = false;
-    for (const auto& e : fs::directory_iterator(out_)) {
+    for (const auto& e : fs::directory_iterator(out)) {
       const std::string name = e.path().filename().string();
       if (name.starts_with("serve_") && name.ends_with(png)) {
         found = true;
@@ -128,9 +126,9 @@ TEST_F(MainJob, RunsEveryProcessAndEndsWithTheSummaryAndPlots) {
   }
 }
 
-TEST_F(MainJob, SummaryCountsThreeServesAndNamesTheBusAndTheLatencyStages) {
-  ASSERT_EQ(result_.status, 0) << result_.output;
-  const std::string summary = slurp(out_ / "summary.txt");
+void checkSummaryBusAndLatencyStages(const CommandResult& run, const fs::path& out) {
+  ASSERT_EQ(run.status, 0) << run.output;
+  const std::string summary = slurp(out / "summary.txt");
   EXPECT_EQ(summaryCount(summary, "serves  "), 3) << summary;
   EXPECT_EQ(summaryCount(summary, "with drive feedback"), 3) << summary;
   EXPECT_EQ(summaryCount(summary, "serves with observations"), 3) << summary;
@@ -144,7 +142,7 @@ TEST_F(MainJob, SummaryCountsThreeServesAndNamesTheBusAndTheLatencyStages) {
     EXPECT_NE(summary.find(std::string("latency ") + stage), std::string::npos) << summary;
   }
 
-  const auto stats = tt::world::readMotionStats((out_ / "motion_stats.json").string());
+  const auto stats = tt::world::readMotionStats((out / "motion_stats.json").string());
   EXPECT_EQ(stats.producer.value_or(""), "vision_node");
   EXPECT_GT(stats.observations, 3U * 20U);  // about 60 frames of each incoming flight
   EXPECT_EQ(stats.servo_state, "stopped");
@@ -157,7 +155,7 @@ TEST_F(MainJob, SummaryCountsThreeServesAndNamesTheBusAndTheLatencyStages) {
   EXPECT_LE(stats.feedback_rows, stats.servo_cycles);  // one per cycle once enabled
 
   // outcomes.csv: one row per serve, each with observations.
-  const auto rows = readCsv(out_ / "outcomes.csv");
+  const auto rows = readCsv(out / "outcomes.csv");
   ASSERT_EQ(rows.size(), 4U);
   ASSERT_EQ(rows[0].back(), "plans");
   for (std::size_t i = 1; i < rows.size(); ++i) {
@@ -166,20 +164,20 @@ TEST_F(MainJob, SummaryCountsThreeServesAndNamesTheBusAndTheLatencyStages) {
   }
 }
 
-TEST_F(MainJob, FeedbackCoversEveryServeAndObservationsFollowTheTrueBall) {
-  ASSERT_EQ(result_.status, 0) << result_.output;
-  const auto config = tt::world::loadWorldConfig((out_ / "world.yaml").string());
-  const auto serves = tt::world::readServes((out_ / "serves.csv").string());
+void checkFeedbackAndObservations(const CommandResult& run, const fs::path& out) {
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto config = tt::world::loadWorldConfig((out / "world.yaml").string());
+  const auto serves = tt::world::readServes((out / "serves.csv").string());
   ASSERT_EQ(serves.size(), 3U);
-  const auto stats = tt::world::readMotionStats((out_ / "motion_stats.json").string());
-  const std::int64_t epoch = tt::world::readWorldEpoch((out_ / "world_epoch_ns.txt").string()) -
+  const auto stats = tt::world::readMotionStats((out / "motion_stats.json").string());
+  const std::int64_t epoch = tt::world::readWorldEpoch((out / "world_epoch_ns.txt").string()) -
                              stats.producer_clock_offset_ns;
-  const auto feedback = tt::world::readFeedbackLog((out_ / "feedback.csv").string(), epoch);
+  const auto feedback = tt::world::readFeedbackLog((out / "feedback.csv").string(), epoch);
   ASSERT_FALSE(feedback.measured.empty());
   EXPECT_EQ(feedback.reference.size(), feedback.measured.size());
   EXPECT_EQ(feedback.measured.size(), stats.feedback_rows);
-  const auto balls = tt::world::readBallLog((out_ / "ball_log.csv").string(), epoch);
-  const auto truth = tt::world::readTruth((out_ / "truth.csv").string());
+  const auto balls = tt::world::readBallLog((out / "ball_log.csv").string(), epoch);
+  const auto truth = tt::world::readTruth((out / "truth.csv").string());
   // The true ball of `serve` at world time t (nearest 1 ms truth sample).
   const auto trueAt = [&truth](int serve, double t) -> std::optional<tt::ball::Vec3> {
     const tt::world::TruthSample* best = nullptr;
@@ -221,5 +219,23 @@ TEST_F(MainJob, FeedbackCoversEveryServeAndObservationsFollowTheTrueBall) {
     EXPECT_LT(errors[errors.size() / 2], 0.02) << "serve " << s.index
                                                << ": observations are not "
                                                   "where the true ball was at their world time";
+  }
+}
+
+}  // namespace
+
+// One run of the main job (about 15 s), checked three ways.
+TEST_F(MainJob, ThreeServesEndToEnd) {
+  {
+    SCOPED_TRACE("every process ran and logged; the PNGs exist and are printed");
+    checkProcessesLogsAndPlots(result_, out_);
+  }
+  {
+    SCOPED_TRACE("the summary: 3 serves, the CAN bus, the latency stages");
+    checkSummaryBusAndLatencyStages(result_, out_);
+  }
+  {
+    SCOPED_TRACE("feedback covers every serve; observations follow the true ball");
+    checkFeedbackAndObservations(result_, out_);
   }
 }

@@ -26,7 +26,7 @@ struct Row {
   double q[7];
 };
 
-class Files : public ::testing::Test {
+class MotionLogFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("tt_motion_logs_" + std::to_string(::getpid()));
@@ -77,7 +77,7 @@ TEST(SpscRing, TwoThreadsSeeEveryRowOnceInOrder) {
   EXPECT_FALSE(ring.pop(r));
 }
 
-TEST_F(Files, CsvLogWritesHeaderAndRowsAndCountsThem) {
+TEST_F(MotionLogFiles, CsvLogWritesHeaderAndRowsAndCountsThem) {
   {
     CsvLog log(path("a.csv"), "t_ns,x");
     for (int i = 0; i < 3000; ++i) {  // more than one 64 KiB block
@@ -98,7 +98,7 @@ TEST_F(Files, CsvLogWritesHeaderAndRowsAndCountsThem) {
   EXPECT_EQ(n, 3000);
 }
 
-TEST_F(Files, CsvLogRefusesAnUnwritablePathNamingIt) {
+TEST_F(MotionLogFiles, CsvLogRefusesAnUnwritablePathNamingIt) {
   try {
     CsvLog log((dir_ / "no/such/dir/x.csv").string(), "h");
     FAIL() << "opened";
@@ -113,7 +113,7 @@ TEST(JsonString, EscapesQuotesBackslashesAndControlBytes) {
             "\"a\\\"b\\\\c\\u000a\\u0001\\u00ff\"");
 }
 
-TEST_F(Files, FeedbackLogMovesMotionClockStampsOntoTheWorldClock) {
+TEST_F(MotionLogFiles, FeedbackLogMovesMotionClockStampsOntoTheWorldClock) {
   std::ofstream(path("fb.csv")) << "t_ns,q1,q2,q3,q4,q5,q6,q7,r1,r2,r3,r4,r5,r6,r7\n"
                                 << "5000000000,0,0,0,0,0,0,0.5,0,0,0,0,0,0,0.25\n"
                                 << "5003000000,0,0,0,0,0,0,0.6,0,0,0,0,0,0,0.35\n";
@@ -129,7 +129,7 @@ TEST_F(Files, FeedbackLogMovesMotionClockStampsOntoTheWorldClock) {
   EXPECT_TRUE(tt::world::readFeedbackLog(path("q.csv"), 0).reference.empty());
 }
 
-TEST_F(Files, BadMotionLogsAreErrorsNamingFileAndLine) {
+TEST_F(MotionLogFiles, BadMotionLogsAreErrorsNamingFileAndLine) {
   const auto expectError = [](auto read, const std::string& fragment) {
     try {
       read();
@@ -159,7 +159,7 @@ TEST_F(Files, BadMotionLogsAreErrorsNamingFileAndLine) {
   expectError([&] { (void)tt::world::readMotionStats(path("stats.json")); }, "no 'link'");
 }
 
-TEST_F(Files, BallLogAndStatsRoundTrip) {
+TEST_F(MotionLogFiles, BallLogAndStatsRoundTrip) {
   std::ofstream(path("ball.csv"))
       << "t_ns,kind,x,y,z,state,prediction,stroke_t_ns,stroke_x,stroke_y,stroke_z,skip\n"
       << "2000000000,obs,-1.0,0.1,0.3,tracking,ok,2700000000,1.25,0.2,0.25,none\n"
@@ -202,7 +202,7 @@ TEST_F(Files, BallLogAndStatsRoundTrip) {
   EXPECT_NE(text.find("goal median <= 2000 us"), std::string::npos) << text;
 }
 
-TEST_F(Files, WorldEpochIsOneInteger) {
+TEST_F(MotionLogFiles, WorldEpochIsOneInteger) {
   std::ofstream(path("e.txt")) << "123456789012\n";
   EXPECT_EQ(tt::world::readWorldEpoch(path("e.txt")), 123456789012);
 }
