@@ -19,10 +19,13 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -166,8 +169,11 @@ Percentiles rawLatency(const Path& path, std::size_t samples, double rate_hz) {
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     ::inet_pton(AF_INET, path.address.c_str(), &addr.sin_addr);
-    ::bind(listener, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-    ::listen(listener, 1);
+    if (::bind(listener, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+        ::listen(listener, 1) != 0) {
+      throw std::runtime_error(std::string("raw TCP reference: bind/listen failed: ") +
+                               std::strerror(errno));
+    }
     socklen_t len = sizeof addr;
     ::getsockname(listener, reinterpret_cast<sockaddr*>(&addr), &len);
     port = ntohs(addr.sin_port);
@@ -260,8 +266,9 @@ Throughput throughput(std::uint64_t count) {
   Throughput t;
   t.received = received.load();
   t.in_order = in_order.load();
-  if (t.received == count)
+  if (t.received == count) {
     t.obs_per_s = static_cast<double>(count) / tt::toSeconds(last_at - start);
+  }
   producer.stop();
   consumer.stop();
   return t;
@@ -314,7 +321,8 @@ bool run(const std::string& cmd) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"tt_link_bench: latency, throughput and clock-offset figures of the link"};
   std::size_t samples = 10000;
   double rate = 2000;
@@ -398,4 +406,14 @@ int main(int argc, char** argv) {
   }
   std::printf("  (goal: error <= 100 us)\n");
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", "tt_link_bench", e.what());
+    return 1;
+  }
 }

@@ -65,6 +65,9 @@ class PlainOpenCvPipeline {
 
 }  // namespace
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"Detector + stereo: time per stereo pair and 3D accuracy on synthetic serves"};
   int serves = 20;

@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
+#include <exception>
 #include <mutex>
 #include <vector>
 
@@ -40,7 +42,8 @@ void printAccuracy(const char* name, const RunReport& r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App cli{"vision pipeline figures on the synthetic benchmark"};
   int serves = 20;
   int realtime_serves = 3;
@@ -127,4 +130,14 @@ int main(int argc, char** argv) {
              realtime.pairing.late[0] + realtime.pairing.late[1], realtime.published,
              realtime.publish_dropped);
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", "tt_vision_pipeline_bench", e.what());
+    return 1;
+  }
 }

@@ -27,15 +27,17 @@ TEST(MotionNodePipeline, RunsTheServoFromThePipelineAndReports) {
                                          " --pipeline --can-bus sim --port 0 --duration 1",
           status);
   EXPECT_EQ(status, 0) << out;
-  EXPECT_NE(out.find("pipeline: state idle, tracked 0"), std::string::npos) << out;
   // The in-process drives answer from their own thread within tpdo_wait_us; a
   // machine busy with other tests can delay that thread past the window, and
-  // the servo then stops as designed. Only that stop is excused, by name.
+  // the servo then stops as designed. Only that stop is excused, by name, and
+  // the pipeline must then have gone to fault (no plan after a servo stop).
   if (out.find("servo stopped: TPDO missing") != std::string::npos) {
+    EXPECT_NE(out.find("pipeline: state fault, tracked 0"), std::string::npos) << out;
     GTEST_SKIP() << "the drives' thread was descheduled past the TPDO window (the safety stop "
                     "worked); the no-fault check needs an unloaded CPU:\n"
                  << out;
   }
+  EXPECT_NE(out.find("pipeline: state idle, tracked 0"), std::string::npos) << out;
   EXPECT_EQ(out.find("servo stopped:"), std::string::npos) << out;
 }
 

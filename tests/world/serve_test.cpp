@@ -58,7 +58,7 @@ TEST(WorldConfig, DefaultFileLoads) {
 TEST(WorldConfig, ErrorsNameKeyAndValue) {
   auto msg = errorOf(configText("serves: 50", "serves: 0"));
   EXPECT_NE(msg.find("world.serves"), std::string::npos) << msg;
-  msg = errorOf(configText("speed: [4.5, 6.5]", "speed: [6.5, 4.5]"));
+  msg = errorOf(configText("speed: [4.5, 5.5]", "speed: [5.5, 4.5]"));
   EXPECT_NE(msg.find("world.serve.speed"), std::string::npos) << msg;
   EXPECT_NE(msg.find("min is above max"), std::string::npos) << msg;
   msg = errorOf(configText("x: [-1.55, -1.40]", "x: [-1.55, 0.5]"));

@@ -13,6 +13,9 @@
 #include "tt/calibration/stereo_calibration.hpp"
 #include "tt/camera/stereo_rig.hpp"
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"Chessboard stereo calibration into config/cameras.yaml"};
   std::vector<std::string> left_files, right_files;

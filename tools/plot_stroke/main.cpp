@@ -13,6 +13,9 @@
 #include "tt/kinematics/forward_kinematics.hpp"
 #include "tt/kinematics/stroke.hpp"
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   using namespace tt::kinematics;
   CLI::App app{"Plan a stroke and plot racket and joint trajectories (PNG)"};

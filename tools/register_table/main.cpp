@@ -16,6 +16,9 @@
 #include "tt/camera/stereo_rig.hpp"
 #include "tt/core/config.hpp"
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"World frame of the stereo rig from table points seen by both cameras"};
   std::string rig_path, points_path, out;

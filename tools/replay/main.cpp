@@ -22,6 +22,9 @@ extern "C" void onSignal(int /*signal*/) {
 }
 }  // namespace
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"tt_replay: stream a recorded, CSV or generated ball track to a motion_node"};
   std::string track_path;

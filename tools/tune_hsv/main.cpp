@@ -18,6 +18,9 @@
 #include "tt/synthetic_stereo/render_settings.hpp"
 #include "tt/synthetic_stereo/stereo_renderer.hpp"
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"HSV statistics of the ball pixels and suggested detector thresholds"};
   std::vector<std::string> images;
@@ -49,7 +52,9 @@ int main(int argc, char** argv) {
     int used = 0, frames = 0;
     const auto take = [&](const cv::Mat& img, const std::string& name) {
       ++frames;
-      double u, v, r;
+      double u = 0.0;
+      double v = 0.0;
+      double r = 0.0;
       if (ball.size() == 3) {
         u = ball[0];
         v = ball[1];

@@ -36,8 +36,8 @@ constexpr const char* typeName() {
 
 }  // namespace
 
-Reader::Reader(std::shared_ptr<State> state, YAML::Node node, std::string path)
-    : state_(std::move(state)), node_(std::move(node)), path_(std::move(path)) {}
+Reader::Reader(std::shared_ptr<State> state, const YAML::Node& node, std::string path)
+    : state_(std::move(state)), node_(node), path_(std::move(path)) {}
 
 Reader Reader::loadFile(const std::string& path) {
   std::ifstream in(path);
@@ -189,7 +189,7 @@ std::vector<T> Reader::getVector(std::string_view key, std::size_t expected_size
 }
 
 std::string Reader::getEnum(std::string_view key, const std::vector<std::string>& allowed) const {
-  const auto value = get<std::string>(key);
+  auto value = get<std::string>(key);
   for (const auto& a : allowed) {
     if (a == value) {
       return value;

@@ -31,8 +31,8 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
 namespace {
-constexpr std::size_t kReadChunk = 64 * 1024;
-constexpr std::size_t kSessionSendBuffer = 64 * 1024;  // pings, heartbeats, hello only
+constexpr std::size_t kReadChunk = std::size_t{64} * 1024;
+constexpr std::size_t kSessionSendBuffer = std::size_t{64} * 1024;  // pings, heartbeats, hello only
 constexpr std::size_t kPingSlots = 64;
 std::chrono::nanoseconds chrono(Nanos t) {
   return std::chrono::nanoseconds(t);

@@ -30,8 +30,8 @@ LinkConfig loadLinkConfig(const std::string& path) {
 LinkConfig loadLinkConfig(const tt::config::Reader& root) {
   LinkConfig out;
   const auto link = root.child("link");
-  const auto max_frame =
-      static_cast<std::size_t>(link.get<std::int64_t>("max_frame_bytes", 256, 16 * 1024 * 1024));
+  const auto max_frame = static_cast<std::size_t>(
+      link.get<std::int64_t>("max_frame_bytes", 256, std::int64_t{16} * 1024 * 1024));
   const Nanos heartbeat = seconds(link, "heartbeat_interval_s", 0.001, 60.0);
   const Nanos dead = seconds(link, "dead_peer_timeout_s", 0.01, 600.0);
   if (dead <= heartbeat) link.fail("dead_peer_timeout_s", "must exceed heartbeat_interval_s");

@@ -25,7 +25,7 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
 namespace {
-constexpr std::size_t kReadChunk = 64 * 1024;
+constexpr std::size_t kReadChunk = std::size_t{64} * 1024;
 std::chrono::nanoseconds chrono(Nanos t) {
   return std::chrono::nanoseconds(t);
 }

@@ -1,5 +1,7 @@
 #include "tt/link/track_file.hpp"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -14,12 +16,13 @@ namespace tt::link {
 
 namespace {
 // Track entries are small; a generous bound still catches a corrupt length.
-constexpr std::size_t kMaxEntryBytes = 64 * 1024;
+constexpr std::size_t kMaxEntryBytes = std::size_t{64} * 1024;
 
 std::vector<std::uint8_t> slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in)
+  if (!in) {
     throw std::runtime_error("track file '" + path + "': cannot open: " + std::strerror(errno));
+  }
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 }  // namespace
@@ -79,8 +82,7 @@ std::vector<TrackSample> readTrackFile(const std::string& path) {
     const std::size_t offset = bytes.size() - input.size();
     const auto status = decoder.next(input, payload);
     auto fail = [&](const std::string& what) {
-      throw std::runtime_error("track file '" + path + "': " + what + " at byte " +
-                               std::to_string(offset));
+      throw std::runtime_error(fmt::format("track file '{}': {} at byte {}", path, what, offset));
     };
     if (status == wire::DecodeStatus::kNeedMore) fail("truncated entry");
     if (status != wire::DecodeStatus::kFrame) fail(wire::toString(status));
@@ -110,8 +112,9 @@ std::vector<TrackSample> readTrackFile(const std::string& path) {
 
 std::vector<TrackSample> readCsvTrack(const std::string& path) {
   std::ifstream in(path);
-  if (!in)
+  if (!in) {
     throw std::runtime_error("CSV track '" + path + "': cannot open: " + std::strerror(errno));
+  }
   std::vector<TrackSample> out;
   std::string line;
   int line_number = 0;
@@ -137,8 +140,8 @@ std::vector<TrackSample> readCsvTrack(const std::string& path) {
     if (!numeric || fields != 4) {
       // The first non-comment line may be a header such as "t,x,y,z".
       if (out.empty() && line_number == 1) continue;
-      throw std::runtime_error("CSV track '" + path + "' line " + std::to_string(line_number) +
-                               ": expected 't,x,y,z' numbers, got '" + line + "'");
+      throw std::runtime_error(fmt::format(
+          "CSV track '{}' line {}: expected 't,x,y,z' numbers, got '{}'", path, line_number, line));
     }
     TrackSample s;
     s.observation.sequence = out.size() + 1;

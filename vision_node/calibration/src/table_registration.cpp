@@ -11,10 +11,12 @@
 namespace tt::calibration {
 
 std::array<Eigen::Vector3d, 4> tableCorners() {
-  constexpr double hx = 2.74 / 2.0;
-  constexpr double hy = 1.525 / 2.0;
-  return {Eigen::Vector3d(-hx, -hy, 0.0), Eigen::Vector3d(-hx, hy, 0.0),
-          Eigen::Vector3d(hx, hy, 0.0), Eigen::Vector3d(hx, -hy, 0.0)};
+  constexpr double kHalfLength = 2.74 / 2.0;
+  constexpr double kHalfWidth = 1.525 / 2.0;
+  return {Eigen::Vector3d(-kHalfLength, -kHalfWidth, 0.0),
+          Eigen::Vector3d(-kHalfLength, kHalfWidth, 0.0),
+          Eigen::Vector3d(kHalfLength, kHalfWidth, 0.0),
+          Eigen::Vector3d(kHalfLength, -kHalfWidth, 0.0)};
 }
 
 TableRegistration registerTable(const camera::StereoRig& rig,
@@ -49,7 +51,7 @@ TableRegistration registerTable(const camera::StereoRig& rig,
   // Collinear world points leave a rotation about their line free.
   const Eigen::Vector3d mean = dst.rowwise().mean();
   const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(dst.colwise() - mean);
-  const auto sv = svd.singularValues();
+  const auto& sv = svd.singularValues();
   if (!(sv(1) > 1e-3 * std::max(sv(0), 1e-12))) {
     throw std::invalid_argument("registerTable: the world points are (nearly) collinear");
   }

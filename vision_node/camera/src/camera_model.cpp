@@ -109,8 +109,8 @@ Eigen::Vector2d CameraModel::distortNormalized(const Eigen::Vector2d& xy) const 
 }
 
 Eigen::Vector2d CameraModel::undistortToNormalized(const Eigen::Vector2d& pixel) const noexcept {
-  const Eigen::Vector2d target((pixel.x() - intrinsics_.cx) / intrinsics_.fx,
-                               (pixel.y() - intrinsics_.cy) / intrinsics_.fy);
+  Eigen::Vector2d target((pixel.x() - intrinsics_.cx) / intrinsics_.fx,
+                         (pixel.y() - intrinsics_.cy) / intrinsics_.fy);
   if (distortion_.isZero()) {
     return target;
   }

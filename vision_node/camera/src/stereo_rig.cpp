@@ -13,7 +13,7 @@ namespace {
 
 Eigen::Vector3d readVector3(const config::Reader& reader, std::string_view key) {
   const std::vector<double> v = reader.getVector<double>(key, 3);
-  const Eigen::Vector3d out(v[0], v[1], v[2]);
+  Eigen::Vector3d out(v[0], v[1], v[2]);
   if (!out.allFinite()) {
     reader.fail(key, "must be finite");
   }

@@ -33,7 +33,7 @@ bool ColorClassifier::isBall(std::uint8_t b8, std::uint8_t g8, std::uint8_t r8) 
   if (!config_.use_hue) return true;
   if (chroma <= 0.0F) return false;
   // OpenCV's 8-bit hue: degrees / 2, in [0, 180).
-  float h;
+  float h = 0.0F;
   if (v == r) {
     h = 30.0F * (g - b) / chroma;
   } else if (v == g) {
@@ -57,7 +57,7 @@ int ColorClassifier::classify(const cv::Mat& bgr, const cv::Rect& region, int st
     std::uint8_t* out = mask + static_cast<std::ptrdiff_t>(my) * mask_cols;
     int mx = 0;
     for (int x = region.x; x < region.x + region.width; x += stride, ++mx) {
-      const std::uint8_t* px = row + 3 * x;
+      const std::uint8_t* px = row + static_cast<std::ptrdiff_t>(3) * x;
       const bool ball = isBall(px[0], px[1], px[2]);
       out[mx] = ball ? 1 : 0;
       count += ball ? 1 : 0;

@@ -198,7 +198,7 @@ bool Detector::refine(const cv::Mat& bgr, const Blob& blob, Detection& out) noex
       const double dx = x - centre.x(), dy = y - centre.y();
       if (dx * dx + dy * dy > core * core) continue;
       ++inside;
-      const std::uint8_t* p = row + 3 * x;
+      const std::uint8_t* p = row + static_cast<std::ptrdiff_t>(3) * x;
       ball += classifier_.isBall(p[0], p[1], p[2]) ? 1 : 0;
     }
   }

@@ -15,8 +15,9 @@ bool sampleSignal(const cv::Mat& bgr, const ColorClassifier& classifier, double 
   if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return false;
   const auto ax = static_cast<float>(x - fx);
   const auto ay = static_cast<float>(y - fy);
-  const std::uint8_t* r0 = bgr.ptr<std::uint8_t>(y0) + 3 * x0;
-  const std::uint8_t* r1 = bgr.ptr<std::uint8_t>(y0 + 1) + 3 * x0;
+  const std::ptrdiff_t column = static_cast<std::ptrdiff_t>(3) * x0;
+  const std::uint8_t* r0 = bgr.ptr<std::uint8_t>(y0) + column;
+  const std::uint8_t* r1 = bgr.ptr<std::uint8_t>(y0 + 1) + column;
   const auto s = [&](const std::uint8_t* p) {
     return classifier.signal(static_cast<float>(p[0]), static_cast<float>(p[1]),
                              static_cast<float>(p[2]));
@@ -48,9 +49,11 @@ int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
     // across the ball) and background level (beyond the edge).
     float inside = 0.0F;
     int inside_n = 0;
-    float out_a, out_b;
+    float out_a = 0.0F;
+    float out_b = 0.0F;
     if (rim) {
-      float a, b;
+      float a = 0.0F;
+      float b = 0.0F;
       if (at(t_inner, a) && at(std::max(t_inner - 0.5, 0.0), b)) {
         inside = 0.5F * (a + b);
         inside_n = 1;
@@ -58,7 +61,7 @@ int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
       if (inside_n == 0 || !at(t_outer, out_a) || !at(t_outer + 0.5, out_b)) continue;
     } else {
       for (double t = 0.2 * radius; t <= t_inner; t += std::max(step, 0.2 * radius)) {
-        float v;
+        float v = 0.0F;
         if (at(t, v)) {
           inside += v;
           ++inside_n;
@@ -70,11 +73,11 @@ int findSubpixelEdge(const cv::Mat& bgr, const ColorClassifier& classifier,
     const float outside = 0.5F * (out_a + out_b);
     if (inside - outside < static_cast<float>(config.min_contrast)) continue;
     const float level = 0.5F * (inside + outside);
-    float previous;
+    float previous = 0.0F;
     if (!at(t_inner, previous)) continue;
     double crossing = -1.0;
     for (double t = t_inner + step; t <= t_outer + 1e-9; t += step) {
-      float v;
+      float v = 0.0F;
       if (!at(t, v)) break;
       if (previous >= level && v < level) {
         crossing = t - step + step * (previous - level) / (previous - v);

@@ -90,10 +90,11 @@ StereoStatus Triangulator::triangulate(const Eigen::Vector2d& left_px,
   for (int i = 0; i < 2; ++i) {
     const Eigen::Vector2d n = cams[i]->undistortToNormalized(pixels[i]);
     const Eigen::Matrix<double, 3, 4> p = cams[i]->worldToCamera().matrix().topRows<3>();
-    a.row(2 * i) = n.x() * p.row(2) - p.row(0);
-    a.row(2 * i + 1) = n.y() * p.row(2) - p.row(1);
-    a.row(2 * i).normalize();
-    a.row(2 * i + 1).normalize();
+    const Eigen::Index r = Eigen::Index{2} * i;
+    a.row(r) = n.x() * p.row(2) - p.row(0);
+    a.row(r + 1) = n.y() * p.row(2) - p.row(1);
+    a.row(r).normalize();
+    a.row(r + 1).normalize();
     rays[i] = cams[i]->cameraToWorld().linear() * Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
   }
   // Rays within 0.05 degrees of parallel give no depth.

@@ -87,7 +87,7 @@ class Reader {
     std::set<std::string> consumed;   // leaf or whole-value paths
     std::set<std::string> descended;  // mapping paths opened with child()/list()
   };
-  Reader(std::shared_ptr<State> state, YAML::Node node, std::string path);
+  Reader(std::shared_ptr<State> state, const YAML::Node& node, std::string path);
 
   [[nodiscard]] YAML::Node lookup(std::string_view key) const;  // required
   [[noreturn]] void failValue(std::string_view key, const YAML::Node& value,

@@ -16,7 +16,7 @@ class MessageLite;
 namespace tt::wire {
 
 /// Default largest payload accepted (a BallObservation is under 200 bytes).
-inline constexpr std::size_t kDefaultMaxFrameBytes = 64 * 1024;
+inline constexpr std::size_t kDefaultMaxFrameBytes = std::size_t{64} * 1024;
 /// A varint of a 32-bit length takes at most five bytes.
 inline constexpr std::size_t kMaxLengthPrefixBytes = 5;
 
