@@ -3,8 +3,10 @@
 // bound, and every injected fault stopping the arm within 2 cycles.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "servo_rig.hpp"
 #include "tt/canopen/cia402.hpp"
@@ -98,6 +100,44 @@ TEST(ServoSim, CycleTimeIsSampledEveryNthCycleAndTheCycleIsUnchanged) {
   const auto& lb = b.log();
   ASSERT_EQ(la.size(), lb.size());
   for (std::size_t k = 0; k < la.size(); ++k) EXPECT_EQ(la[k], lb[k]) << "frame " << k;
+}
+
+// run() on its real-time grid hands every cycle to the observer: the
+// deadlines lie on the 3 ms grid (whole periods apart: lost periods are
+// skipped, never caught up) and each wake-up is at or after its deadline.
+// Checks order and grid only, no timing bound.
+TEST(ServoSim, RunHandsEveryCycleToTheObserverOnTheGrid) {
+  struct Recorder final : CycleObserver {
+    std::vector<Nanos> deadlines;
+    std::vector<Nanos> wakes;
+    const ServoLoop* seen = nullptr;
+    void afterCycle(const ServoLoop& loop, Nanos deadline, Nanos woke) noexcept override {
+      seen = &loop;
+      deadlines.push_back(deadline);
+      wakes.push_back(woke);
+    }
+  };
+  const ServoConfig config = defaultConfig();
+  auto source = JointTrajectoryStreamer::testTrajectory(config);
+  can::SimBus bus;  // frames stamped on CLOCK_MONOTONIC, like run()'s grid
+  auto master = bus.connect("master");
+  ServoLoop loop(config, *master, source);
+  Recorder recorder;
+  recorder.deadlines.reserve(8);
+  recorder.wakes.reserve(8);
+  const std::atomic<bool> stop{false};
+  loop.run(stop, 5, &recorder);
+  ASSERT_EQ(recorder.deadlines.size(), 5U);
+  EXPECT_EQ(recorder.seen, &loop);
+  EXPECT_EQ(loop.cycles(), 5U);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_GE(recorder.wakes[k], recorder.deadlines[k]) << k;
+    if (k > 0) {
+      const Nanos step = recorder.deadlines[k] - recorder.deadlines[k - 1];
+      EXPECT_GE(step, config.period) << k;
+      EXPECT_EQ(step % config.period, 0) << k;
+    }
+  }
 }
 
 TEST(ServoSim, TwoSecondTrajectoryIsFollowedWithinBound) {

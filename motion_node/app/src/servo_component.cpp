@@ -40,7 +40,7 @@ std::string feedbackHeader(std::size_t joints) {
   return h;
 }
 
-class ServoComponent final : public ServoComponentApi {
+class ServoComponent final : public ServoComponentApi, private servo::CycleObserver {
  public:
   explicit ServoComponent(const ServoOptions& o)
       : options_(o), config_(servo::loadServoConfig(o.config_dir + "/can.yaml")) {
@@ -105,7 +105,7 @@ class ServoComponent final : public ServoComponentApi {
             servo::applyRealtime(config_.sched_fifo, config_.priority, config_.mlockall);
         if (!err.empty()) spdlog::warn("servo: real-time settings not applied: {}", err);
       }
-      runLoop();
+      loop_->run(stop_, 0, feedback_ring_ ? this : nullptr);
     });
   }
 
@@ -144,7 +144,7 @@ class ServoComponent final : public ServoComponentApi {
   void report(std::ostream& out) const override {
     if (!loop_) return;
     const auto& c = loop_->stats().counters;
-    const auto wake = wake_latency_.summary();
+    const auto wake = loop_->stats().wake_latency.summary();
     const auto period = loop_->stats().period.summary();
     out << fmt::format(
         "servo: {} cycles, state {}, enabled after {:.1f} ms, missed TPDOs {}, late {}, overruns "
@@ -152,8 +152,8 @@ class ServoComponent final : public ServoComponentApi {
         "{:.1f} us max {:.1f} us\n",
         c.cycles, servo::toString(loop_->state()),
         loop_->enabledAt() ? toSeconds(loop_->enabledAt() - loop_->startupBegan()) * 1e3 : 0.0,
-        c.missed_tpdos, c.late_tpdos, overruns_.load(std::memory_order_relaxed), period.p50 * 1e-3,
-        period.p99 * 1e-3, period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
+        c.missed_tpdos, c.late_tpdos, c.overruns, period.p50 * 1e-3, period.p99 * 1e-3,
+        period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
     if (loop_->stopReport().reason != servo::StopReason::none &&
         loop_->stopReport().reason != servo::StopReason::requested)
       out << loop_->describeStop() << "\n";
@@ -169,17 +169,17 @@ class ServoComponent final : public ServoComponentApi {
     if (loop_) {
       const auto& c = loop_->stats().counters;
       const auto period = loop_->stats().period.summary();
-      const auto wake = wake_latency_.summary();
+      const auto wake = loop_->stats().wake_latency.summary();
       const auto& stop = loop_->stopReport();
       out << fmt::format(
           R"(, "state": "{}", "cycles": {}, "missed_tpdos": {}, "late_tpdos": {}, "overruns": {}, )"
           R"("stop_reason": "{}", "period_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
           R"("wake_latency_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
           R"("feedback_rows": {}, "feedback_dropped": {})",
-          servo::toString(loop_->state()), c.cycles, c.missed_tpdos, c.late_tpdos,
-          overruns_.load(std::memory_order_relaxed), servo::toString(stop.reason),
-          period.p50 * 1e-3, period.p99 * 1e-3, period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3,
-          wake.max * 1e-3, feedback_log_ ? feedback_log_->rows() : 0,
+          servo::toString(loop_->state()), c.cycles, c.missed_tpdos, c.late_tpdos, c.overruns,
+          servo::toString(stop.reason), period.p50 * 1e-3, period.p99 * 1e-3, period.max * 1e-3,
+          wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3,
+          feedback_log_ ? feedback_log_->rows() : 0,
           feedback_ring_ ? feedback_ring_->dropped() : 0);
     }
     out << "}";
@@ -226,31 +226,15 @@ class ServoComponent final : public ServoComponentApi {
 #endif
   }
 
-  // ServoLoop::run() (absolute 3 ms grid on CLOCK_MONOTONIC, lost periods
-  // skipped, not caught up) plus the feedback row after each cycle: the loop
-  // has no per-cycle hook, and the row must be taken on this thread.
-  void runLoop() noexcept {
-    const Nanos period = config_.period;
-    Nanos next = monotonicNow() + period;
-    while (!stop_.load(std::memory_order_relaxed)) {
-      sleepUntil(next);
-      const Nanos woke = monotonicNow();
-      wake_latency_.add(woke - next);
-      if (woke - next > period) {
-        const Nanos lost = (woke - next) / period;
-        overruns_.fetch_add(static_cast<std::uint64_t>(lost), std::memory_order_relaxed);
-        next += lost * period;
-      }
-      loop_->cycle(next);
-      if (feedback_ring_ && loop_->enabledAt() != 0) {
-        FeedbackRow row;
-        row.t = woke;
-        for (std::size_t i = 0; i < config_.joint_count; ++i) row.q[i] = loop_->drive(i).actual_rad;
-        row.r = loop_->commanded();
-        feedback_ring_->push(row);
-      }
-      next += period;
-    }
+  // The feedback row of each cycle, taken on the servo thread (ServoLoop::run
+  // calls this only when the feedback log is on).
+  void afterCycle(const servo::ServoLoop& loop, Nanos /*deadline*/, Nanos woke) noexcept override {
+    if (loop.enabledAt() == 0) return;
+    FeedbackRow row;
+    row.t = woke;
+    for (std::size_t i = 0; i < config_.joint_count; ++i) row.q[i] = loop.drive(i).actual_rad;
+    row.r = loop.commanded();
+    feedback_ring_->push(row);
   }
 
   void drainFeedback() noexcept {
@@ -289,8 +273,6 @@ class ServoComponent final : public ServoComponentApi {
   std::thread drives_thread_;
   std::unique_ptr<CsvLog> feedback_log_;
   std::unique_ptr<SpscRing<FeedbackRow>> feedback_ring_;
-  servo::SampleRing wake_latency_{1 << 16};
-  std::atomic<std::uint64_t> overruns_{0};
   Nanos next_flush_ = 0;
 };
 

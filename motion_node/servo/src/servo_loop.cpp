@@ -66,7 +66,8 @@ ServoLoop::ServoLoop(const ServoConfig& config, can::Bus& bus, ReferenceSource& 
   }
 }
 
-void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noexcept {
+void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles,
+                    CycleObserver* observer) noexcept {
   Nanos next = monotonicNow() + config_.period;
   std::uint64_t done = 0;
   while (!stop.load(std::memory_order_relaxed) && (max_cycles == 0 || done < max_cycles)) {
@@ -82,6 +83,7 @@ void ServoLoop::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) noe
       next += lost * config_.period;
     }
     cycle(next, woke);  // the wake-up read is the cycle's start: one clock read less
+    if (observer != nullptr) observer->afterCycle(*this, next, woke);
     next += config_.period;
     ++done;
   }

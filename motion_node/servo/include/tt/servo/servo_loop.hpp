@@ -99,6 +99,17 @@ struct DriveView {
   bool fresh = false;              // TPDO received this cycle
 };
 
+class ServoLoop;
+
+/// Called by ServoLoop::run() on the servo thread after every cycle, with the
+/// cycle's grid time and the wake-up time: the hook for per-cycle logging.
+/// Must not block, allocate or throw.
+class CycleObserver {
+ public:
+  virtual ~CycleObserver() = default;
+  virtual void afterCycle(const ServoLoop& loop, Nanos deadline, Nanos woke) noexcept = 0;
+};
+
 class ServoLoop {
  public:
   /// `bus` and `source` must outlive the loop. Preallocates everything.
@@ -115,8 +126,9 @@ class ServoLoop {
   void cycle(Nanos now, Nanos began) noexcept;
 
   /// Real-time loop on CLOCK_MONOTONIC until `stop` is true or `max_cycles`
-  /// cycles ran (0 = no limit).
-  void run(const std::atomic<bool>& stop, std::uint64_t max_cycles = 0) noexcept;
+  /// cycles ran (0 = no limit); `observer` (optional) sees every cycle.
+  void run(const std::atomic<bool>& stop, std::uint64_t max_cycles = 0,
+           CycleObserver* observer = nullptr) noexcept;
 
   /// From any thread: the vision link's health (lost while moving = stop).
   void setVisionLinkUp(bool up) noexcept { link_up_.store(up, std::memory_order_relaxed); }
