@@ -48,11 +48,11 @@ function(tt_executable name)
   tt_apply_flags(${name})
 endfunction()
 
-# tt_test(NAME SOURCES a_test.cpp ... DEPS lib ... [LABELS unit|integration|slow])
+# tt_test(NAME SOURCES a_test.cpp ... DEPS lib ... [LABELS unit|integration|slow] [TIMEOUT s] [SERIAL])
 # A GoogleTest binary registered with CTest test by test. Label "unit" tests
 # are also run under the sanitizer build in CI, so keep them fast.
 function(tt_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
@@ -70,9 +70,15 @@ function(tt_test name)
     TT_SHARED_DATA_DIR="${TT_SHARED_DATA_DIR}"
     TT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   tt_apply_flags(${name})
+  # SERIAL: ctest runs these alone (real-time runs under user-mode Linux,
+  # whose timing the other tests' load would only blur).
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
   include(GoogleTest)
   gtest_discover_tests(${name}
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

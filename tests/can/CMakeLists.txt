@@ -17,7 +17,8 @@ if(TARGET motion_node AND TARGET drive_emulator)
   # What a system call and a timer wake-up cost inside the guest (quoted when
   # the guest cannot hold the cycle).
   tt_executable(uml_guest_probe SOURCES uml_guest_probe.cpp)
-  tt_test(tt_servo_vcan_tests SOURCES servo_vcan_test.cpp DEPS tt_servo tt_can LABELS integration TIMEOUT 300)
+  tt_test(tt_servo_vcan_tests SOURCES servo_vcan_test.cpp DEPS tt_servo tt_can LABELS integration TIMEOUT 300
+          SERIAL)
   target_compile_definitions(tt_servo_vcan_tests PRIVATE
     MOTION_NODE_BIN="$<TARGET_FILE:motion_node>" DRIVE_EMULATOR_BIN="$<TARGET_FILE:drive_emulator>"
     CAN_RECORD_BIN="$<TARGET_FILE:can_record>" GUEST_PROBE_BIN="$<TARGET_FILE:uml_guest_probe>")

@@ -157,6 +157,31 @@ TEST(ReferenceLimiter, DecelerationToHoldStopsInVOverA) {
   EXPECT_EQ(lim.maxSpeed(), 0.0);
 }
 
+TEST(ReferenceLimiter, ResumedFromItsStateContinuesIdentically) {
+  const ServoConfig c = limiterConfig();
+  ReferenceLimiter original(c);
+  original.reset({-0.8, 0.2});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> wild(-3, 3);
+  for (int k = 0; k < 40; ++k) original.step({wild(rng), wild(rng)});
+  ASSERT_GT(original.maxSpeed(), 0.5);  // mid-motion
+  ReferenceLimiter resumed(c);
+  resumed.reset(original.position(), original.velocity());
+  for (int k = 0; k < 500; ++k) {
+    const JointVector want{wild(rng), wild(rng)};
+    const JointVector a = original.step(want);
+    const JointVector b = resumed.step(want);
+    EXPECT_EQ(a[0], b[0]) << k;
+    EXPECT_EQ(a[1], b[1]) << k;
+  }
+  // Resumed at full speed towards a hold, it brakes at the acceleration
+  // limit instead of stopping dead.
+  ReferenceLimiter moving(c);
+  moving.reset({0.0, 1.0}, {2.0, 0.0});
+  moving.step({0.0, 1.0});
+  EXPECT_NEAR(moving.velocity()[0], 2.0 - 20.0 * 0.003, 1e-12);
+}
+
 TEST(JointTrajectoryStreamer, TestTrajectoryIsTheConfiguredCosine) {
   ServoConfig c = loadServoConfig(kCanYaml);
   auto s = JointTrajectoryStreamer::testTrajectory(c);

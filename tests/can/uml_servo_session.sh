@@ -21,8 +21,11 @@ ip link set lo up 2>/dev/null  # motion_node's link consumer listens on loopback
 # candump wakes up for every frame (three or four system calls each, tens of
 # microseconds apiece in this guest): it records the start-up only and exits
 # after CANDUMP_FRAMES frames; can_record records the whole run.
-"$recorder" --interface vcan0 --output "$log" --read-period-ms 20 --sched-fifo 60 \
-  2>"$output.record" &
+# can_record is the witness of the run: above every other task in the guest
+# (a burst of a few system calls every 20 ms) and with seconds of socket
+# buffer, so neither a busy guest nor a stalled host makes it lose a frame.
+"$recorder" --interface vcan0 --output "$log" --read-period-ms 20 --sched-fifo 90 \
+  --buffer-bytes 16777216 2>"$output.record" &
 rec=$!
 candump -L -n "$candump_frames" vcan0 >"$log.candump" &
 dump=$!

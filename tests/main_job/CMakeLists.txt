@@ -4,13 +4,17 @@
 # and summary. Needs the tools (absent in the sanitizer flavour).
 if(TARGET tt_world AND TARGET world_sim AND TARGET motion_node AND TARGET vision_node)
   tt_test(tt_main_job_tests SOURCES main_job_test.cpp DEPS tt_world tt_core
-          LABELS integration TIMEOUT 180)
+          LABELS integration TIMEOUT 180 SERIAL)
   add_dependencies(tt_main_job_tests world_sim motion_node vision_node)
 endif()
 # motion_node's log plumbing and sim/world's readers of those logs.
 if(TARGET tt_world AND TARGET tt_motion_app)
   tt_test(tt_motion_logs_tests SOURCES motion_logs_test.cpp DEPS tt_motion_app tt_world tt_core
           LABELS unit)
+endif()
+# motion_node's run loop wakes only as often as its components ask.
+if(TARGET tt_motion_app)
+  tt_test(tt_motion_node_loop_tests SOURCES motion_node_loop_test.cpp DEPS tt_motion_app LABELS unit)
 endif()
 # The SPSC ring's push (servo thread) allocates nothing.
 if(TARGET tt_motion_app)

@@ -45,6 +45,14 @@ void MotionNode::handle(const link::DeliveredObservation& item) {
   }
 }
 
+Nanos MotionNode::pollWait() const noexcept {
+  Nanos wait = std::max<Nanos>(settings_.idle_wait, kNanosPerMilli);
+  for (const auto& c : components_) {
+    if (c->pollPeriod() > 0) wait = std::min(wait, c->pollPeriod());
+  }
+  return wait;
+}
+
 void MotionNode::run(const std::atomic<bool>& stop) {
   for (auto& c : components_) c->start();
   consumer_.start();
@@ -57,9 +65,10 @@ void MotionNode::run(const std::atomic<bool>& stop) {
   const Nanos stats_every = fromSeconds(settings_.stats_interval_s);
   Nanos next_stats = start + stats_every;
   auto& mailbox = consumer_.mailbox();
+  const Nanos wait = pollWait();
   while (!stop.load(std::memory_order_relaxed)) {
     link::DeliveredObservation first;
-    if (mailbox.waitPop(first, settings_.poll_interval)) {
+    if (mailbox.waitPop(first, wait)) {
       handle(first);
       const std::size_t n = mailbox.drain(batch_);
       for (std::size_t i = 0; i < n; ++i) handle(batch_[i]);

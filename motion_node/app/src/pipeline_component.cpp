@@ -42,6 +42,9 @@ class PipelineComponent final : public PipelineComponentApi {
     logObservation(o);
     logChanges(o.stamp);
   }
+  // The state machine's deadlines (commit, strike, recovery) and the servo
+  // watch are kept to the millisecond.
+  [[nodiscard]] Nanos pollPeriod() const noexcept override { return kNanosPerMilli; }
   void poll(Nanos now) noexcept override {
     if (servo_ != nullptr && pipeline_.state() != pipeline::State::fault && servo_->safetyStopped())
       pipeline_.onServoFault();

@@ -30,7 +30,7 @@ struct FeedbackRow {
   servo::JointVector r{};  // reference sent in this cycle (after the limiter)
 };
 
-// 2^14 cycles = 49 s at 3 ms: the run loop drains it every millisecond.
+// 2^14 cycles = 49 s at 3 ms: the run loop drains it every 20 ms (pollPeriod).
 constexpr std::size_t kFeedbackRingCapacity = 1 << 14;
 
 std::string feedbackHeader(std::size_t joints) {
@@ -109,6 +109,11 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
     });
   }
 
+  // Only the feedback log needs the run loop: its ring holds 49 s of cycles,
+  // so 20 ms keeps it near empty and the rows on disk fresh.
+  [[nodiscard]] Nanos pollPeriod() const noexcept override {
+    return feedback_log_ ? 20 * kNanosPerMilli : 0;
+  }
   void poll(Nanos now) noexcept override {
     if (!feedback_log_) return;
     drainFeedback();

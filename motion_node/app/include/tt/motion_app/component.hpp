@@ -18,8 +18,14 @@ class Component {
   virtual void start() {}
   /// Each accepted observation, capture time already in the motion clock.
   virtual void onObservation(const link::DeliveredObservation& /*observation*/) noexcept {}
-  /// Every loop iteration (at least every MotionNodeSettings::poll_interval).
+  /// Every loop iteration: after each batch of observations, and at least
+  /// every pollPeriod() (the shortest of all components').
   virtual void poll(Nanos /*now*/) noexcept {}
+  /// The longest the run loop may leave this component unpolled while no
+  /// observation arrives; 0: no need of its own (the loop then wakes only
+  /// every MotionNodeSettings::idle_wait). A real-time guest pays for every
+  /// wake-up, so components ask only for what they need.
+  [[nodiscard]] virtual Nanos pollPeriod() const noexcept { return 0; }
   /// Periodic and final statistics, one or more lines.
   virtual void report(std::ostream& /*out*/) const {}
   /// Final statistics as JSON object members (`"name": {...}`, no trailing

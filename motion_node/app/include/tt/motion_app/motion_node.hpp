@@ -24,7 +24,10 @@ struct MotionNodeSettings {
   double duration_s = 0.0;        ///< 0: until stop is requested
   double stats_interval_s = 1.0;  ///< 0: only at exit
   int print_every = 25;           ///< print every Nth observation; 0: none
-  Nanos poll_interval = kNanosPerMilli;
+  /// The run loop's longest sleep when no component asks to be polled
+  /// sooner: how late the duration, the periodic statistics and a stop
+  /// request may be noticed.
+  Nanos idle_wait = 100 * kNanosPerMilli;
 };
 
 class MotionNode {
@@ -40,6 +43,10 @@ class MotionNode {
   /// duration elapsed, then stops everything and prints the final report.
   /// Throws only at start-up (e.g. the port is taken).
   void run(const std::atomic<bool>& stop);
+
+  /// How long the run loop sleeps between polls with no observation: the
+  /// shortest pollPeriod() of the components, at most idle_wait.
+  [[nodiscard]] Nanos pollWait() const noexcept;
 
   /// Statistics lines (link, clock offset per producer, recorder, components).
   void report(std::ostream& out) const;

@@ -33,6 +33,13 @@ class ReferenceLimiter {
     v_ = {};
   }
 
+  /// Resumes from a moving state: position `q`, velocity `v` (a reference
+  /// taken over mid-motion, or a state rebuilt from two commanded samples).
+  void reset(const JointVector& q, const JointVector& v) noexcept {
+    q_ = q;
+    v_ = v;
+  }
+
   /// The next commanded position towards `desired`: velocity clamped to the
   /// limit and to what can still stop before the range's ends, change of
   /// velocity to the acceleration limit, position to the range. NaN desired
