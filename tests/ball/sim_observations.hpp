@@ -8,29 +8,12 @@
 #include <vector>
 
 #include "tt/ball/trajectory.hpp"
+#include "tt/core/random.hpp"
 #include "tt/estimation/ball_estimator.hpp"
 
 namespace tt::testing {
 
-class TestRng {
- public:
-  explicit TestRng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-  double gaussian() {
-    const double u1 = std::max(uniform(), 1e-300);
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::uint64_t state_;
-};
+using TestRng = SplitMix64;
 
 struct ObservationNoise {
   double sigma_m = 0.005;

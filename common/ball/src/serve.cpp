@@ -4,28 +4,14 @@
 #include <cmath>
 #include <string>
 
+#include "tt/core/random.hpp"
+
 namespace tt::ball {
 namespace {
 
-// SplitMix64: a tiny generator whose output is fixed by its definition, so a
-// seed gives the same serve with every compiler and standard library.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform(const Range& r) {
-    const double u = static_cast<double>(next() >> 11U) * 0x1.0p-53;
-    return r.min + (r.max - r.min) * u;
-  }
-
- private:
-  std::uint64_t state_;
-};
+double draw(SplitMix64& rng, const Range& r) {
+  return rng.uniform(r.min, r.max);
+}
 
 }  // namespace
 
@@ -62,14 +48,14 @@ BallState generateServe(const BallModel& model, const ServeRange& range, std::ui
   SplitMix64 rng(seed);
   for (int attempt = 0; attempt < range.max_attempts; ++attempt) {
     BallState s;
-    s.position = Vec3(rng.uniform(range.x), rng.uniform(range.y), rng.uniform(range.z));
-    const double speed = rng.uniform(range.speed);
-    const double elevation = rng.uniform(range.elevation);
-    const double azimuth = rng.uniform(range.azimuth);
+    s.position = Vec3(draw(rng, range.x), draw(rng, range.y), draw(rng, range.z));
+    const double speed = draw(rng, range.speed);
+    const double elevation = draw(rng, range.elevation);
+    const double azimuth = draw(rng, range.azimuth);
     const Vec3 heading(std::cos(azimuth), std::sin(azimuth), 0.0);
     s.velocity = speed * (std::cos(elevation) * heading + std::sin(elevation) * Vec3::UnitZ());
-    const double topspin = rng.uniform(range.topspin);
-    const double sidespin = rng.uniform(range.sidespin);
+    const double topspin = draw(rng, range.topspin);
+    const double sidespin = draw(rng, range.sidespin);
     s.spin = topspin * Vec3::UnitZ().cross(heading) + sidespin * Vec3::UnitZ();
     if (isValidServe(model, range, s)) {
       return s;

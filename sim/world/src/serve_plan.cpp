@@ -1,13 +1,12 @@
 #include "tt/world/serve_plan.hpp"
 
+#include "tt/core/random.hpp"
+
 namespace tt::world {
 
 std::uint64_t serveSeed(std::uint64_t world_seed, int index) noexcept {
-  // SplitMix64 finaliser over the pair: neighbouring indices give unrelated seeds.
-  std::uint64_t z = world_seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(index) + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  // SplitMix64's mix over the pair: neighbouring indices give unrelated seeds.
+  return splitMix64Mix(world_seed + SplitMix64::kGamma * (static_cast<std::uint64_t>(index) + 1));
 }
 
 std::optional<tt::ball::BallState> strokePlaneCrossing(const tt::ball::BallModel& model,

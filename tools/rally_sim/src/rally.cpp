@@ -10,6 +10,7 @@
 
 #include "tt/ball/config.hpp"
 #include "tt/can/sim_bus.hpp"
+#include "tt/core/random.hpp"
 #include "tt/drive_sim/emulator.hpp"
 #include "tt/drive_sim/emulator_config.hpp"
 #include "tt/geometry/euler_zyz.hpp"
@@ -23,27 +24,6 @@
 
 namespace tt::rally {
 namespace {
-
-// SplitMix64 + Box-Muller: the same noise on every platform for a seed.
-class Noise {
- public:
-  explicit Noise(std::uint64_t seed) : state_(seed) {}
-  double gaussian() {
-    const double u1 = std::max(uniform(), 1e-300);
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-  std::uint64_t state_;
-};
 
 // The servo loop's reference source is built after the loop (it reads the
 // rig's clock); this forwards to it.
@@ -141,7 +121,8 @@ ServeRun RallySim::play(int index) const {
     const double duration = serve.at_stroke_plane.t - serve.launch.t;
     const ball::SampledTrajectory truth =
         ball::sampleTrajectory(world_.ball.model, serve.launch, settings_.camera_rate_hz, duration);
-    Noise noise(world::serveSeed(settings_.noise_seed, index));
+    // The same noise on every platform for a seed.
+    SplitMix64 noise(world::serveSeed(settings_.noise_seed, index));
     for (const auto& s : truth.samples) {
       TimedObservation o;
       o.obs.stamp = motion(s.state.t);
