@@ -221,12 +221,12 @@ Matrix3 nearestFaceRotation(const Matrix3& wanted, const Matrix3& reference,
   const auto best = [&](const Matrix3& w, double& trace) {
     const Matrix3 m = reference.transpose() * w;
     const double psi = std::atan2(m(0, 1) - m(1, 0), m(0, 0) + m(1, 1));
-    const Matrix3 turned = w * Eigen::AngleAxisd(psi, Vector3::UnitZ()).toRotationMatrix();
+    Matrix3 turned = w * Eigen::AngleAxisd(psi, Vector3::UnitZ()).toRotationMatrix();
     trace = (reference.transpose() * turned).trace();
     return turned;
   };
   double trace = 0.0;
-  const Matrix3 same_side = best(wanted, trace);
+  Matrix3 same_side = best(wanted, trace);
   if (!allow_flip) return same_side;
   double flipped_trace = 0.0;
   const Matrix3 flipped =

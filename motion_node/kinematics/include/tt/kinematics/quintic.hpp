@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 
 namespace tt::kinematics {
 
@@ -42,7 +43,7 @@ class Quintic {
   }
 
  private:
-  Vector c_[6];
+  std::array<Vector, 6> c_;
   double duration_ = 1.0;
 };
 
