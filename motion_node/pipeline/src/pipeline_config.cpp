@@ -11,16 +11,19 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   c.commit_time_s = p.get<double>("commit_time_s", 0.0, 1.0);
   c.approach_time_s = p.get<double>("approach_time_s", 0.05, 2.0);
   c.backswing_time_s = p.getOr<double>("backswing_time_s", 0.0, 0.0, 1.0);
-  if (c.backswing_time_s >= c.approach_time_s)
+  if (c.backswing_time_s >= c.approach_time_s) {
     p.fail("backswing_time_s", "must be shorter than approach_time_s");
+  }
   c.replan_delay_s = p.getOr<double>("replan_delay_s", 0.02, 0.0, 0.2);
   c.min_stroke_time_s = p.get<double>("min_stroke_time_s", 0.05, 1.0);
-  if (c.min_stroke_time_s > c.approach_time_s)
+  if (c.min_stroke_time_s > c.approach_time_s) {
     p.fail("min_stroke_time_s", "must not exceed approach_time_s");
+  }
   const auto target = p.getVector<double>("target", 2);
   c.target = {target[0], target[1]};
-  if (!(c.target.x() < 0.0 && c.target.x() > -1.37 && std::abs(c.target.y()) < 0.7625))
+  if (!(c.target.x() < 0.0 && c.target.x() > -1.37 && std::abs(c.target.y()) < 0.7625)) {
     p.fail("target", "must lie on the opponent's half (x in (-1.37, 0), |y| < 0.7625)");
+  }
   const std::string pattern =
       p.getEnum("pattern", {"push_block", "chop", "loop", "drive", "smash"});
   c.pattern = *strike::patternFromString(pattern);
