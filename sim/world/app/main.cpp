@@ -206,6 +206,9 @@ int runScore(const WorldConfig& config, const ScoreInputs& in) {
 
 }  // namespace
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"world_sim: serves, truth and scoring of the simulated rally"};
   app.require_subcommand(1);

@@ -64,11 +64,11 @@ std::int64_t readWorldEpoch(const std::string& path) {
 
 FeedbackLog readFeedbackLog(const std::string& path, std::int64_t epoch_motion_ns) {
   auto in = openLog(path, "feedback log");
-  constexpr int n = tt::kinematics::kJointCount;
+  constexpr int kJoints = tt::kinematics::kJointCount;
   std::string measured = "t_ns", with_reference;
-  for (int i = 1; i <= n; ++i) measured += fmt::format(",q{}", i);
+  for (int i = 1; i <= kJoints; ++i) measured += fmt::format(",q{}", i);
   with_reference = measured;
-  for (int i = 1; i <= n; ++i) with_reference += fmt::format(",r{}", i);
+  for (int i = 1; i <= kJoints; ++i) with_reference += fmt::format(",r{}", i);
   std::string line;
   std::getline(in, line);
   if (line != measured && line != with_reference) {
@@ -76,7 +76,7 @@ FeedbackLog readFeedbackLog(const std::string& path, std::int64_t epoch_motion_n
         fmt::format("{}:1: expected the header '{}' or '{}'", path, measured, with_reference));
   }
   const bool has_reference = line == with_reference;
-  const std::size_t expected = has_reference ? 1 + 2 * n : 1 + n;
+  const std::size_t expected = has_reference ? 1 + 2 * kJoints : 1 + kJoints;
   FeedbackLog log;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -88,9 +88,10 @@ FeedbackLog readFeedbackLog(const std::string& path, std::int64_t epoch_motion_n
     }
     JointSample q, r;
     q.t = r.t = worldSeconds(parseNanos(fields[0], where), epoch_motion_ns);
-    for (int i = 0; i < n; ++i) {
-      q.q[i] = parseNumber(fields[static_cast<std::size_t>(1 + i)], where);
-      if (has_reference) r.q[i] = parseNumber(fields[static_cast<std::size_t>(1 + n + i)], where);
+    for (int i = 0; i < kJoints; ++i) {
+      const std::size_t column = 1 + static_cast<std::size_t>(i);
+      q.q[i] = parseNumber(fields[column], where);
+      if (has_reference) r.q[i] = parseNumber(fields[column + kJoints], where);
     }
     if (!log.measured.empty() && q.t < log.measured.back().t) {
       throw TruthFileError(fmt::format("{}: time goes back", where));
