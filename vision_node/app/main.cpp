@@ -10,6 +10,9 @@
 #include "tt/core/config.hpp"
 #include "tt/vision_app/app.hpp"
 
+// Errors of the run are caught below; CLI11 throws before that only for a
+// programming error (a duplicate option), which std::terminate reports.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App cli{"vision_node: stereo ball detection and triangulation"};
   tt::vision_app::AppOptions o;
