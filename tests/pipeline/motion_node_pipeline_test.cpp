@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -20,25 +22,57 @@ std::string run(const std::string& command, int& status) {
   return out;
 }
 
-TEST(MotionNodePipeline, RunsTheServoFromThePipelineAndReports) {
-  int status = 0;
-  const std::string out =
-      run(std::string(MOTION_NODE_BIN) + " --config-dir " TT_CONFIG_DIR
-                                         " --pipeline --can-bus sim --port 0 --duration 1",
-          status);
-  EXPECT_EQ(status, 0) << out;
-  // The in-process drives answer from their own thread within tpdo_wait_us; a
-  // machine busy with other tests can delay that thread past the window, and
-  // the servo then stops as designed. Only that stop is excused, by name, and
-  // the pipeline must then have gone to fault (no plan after a servo stop).
-  if (out.find("servo stopped: TPDO missing") != std::string::npos) {
-    EXPECT_NE(out.find("pipeline: state fault, tracked 0"), std::string::npos) << out;
-    GTEST_SKIP() << "the drives' thread was descheduled past the TPDO window (the safety stop "
-                    "worked); the no-fault check needs an unloaded CPU:\n"
-                 << out;
+// A copy of config/ in `dir` with `edits` (exact `from` text -> `to`) made
+// to can.yaml.
+void copyConfig(const std::filesystem::path& dir,
+                const std::vector<std::pair<std::string, std::string>>& edits) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(TT_CONFIG_DIR))
+    fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+  std::ifstream in(dir / "can.yaml");
+  std::string yaml{std::istreambuf_iterator<char>(in), {}};
+  for (const auto& [from, to] : edits) {
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
   }
+  std::ofstream(dir / "can.yaml") << yaml;
+}
+
+TEST(MotionNodePipeline, RunsTheServoFromThePipelineAndReports) {
+  // The in-process drives answer from their own thread; a machine busy with
+  // other tests can deschedule it past config/can.yaml's windows (one
+  // missing TPDO, 50 ms of heartbeat: meant for real drives), and the servo
+  // would stop, as designed and as tt_servo_safety_tests and
+  // Pipeline.ServoFaultStopsPlanningUntilCleared check. This run is about
+  // the pipeline driving the servo, so its copy of can.yaml tolerates a
+  // stalled drive thread.
+  const std::filesystem::path dir = std::filesystem::path(TT_BINARY_DIR) / "pipeline_cli_config";
+  copyConfig(dir, {{"tpdo_missing_cycles: 1", "tpdo_missing_cycles: 1000"},
+                   {"heartbeat_timeout_ms: 50", "heartbeat_timeout_ms: 5000"}});
+  int status = 0;
+  const std::string out = run(std::string(MOTION_NODE_BIN) + " --config-dir " + dir.string() +
+                                  " --pipeline --can-bus sim --port 0 --duration 1",
+                              status);
+  EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("pipeline: state idle, tracked 0"), std::string::npos) << out;
   EXPECT_EQ(out.find("servo stopped:"), std::string::npos) << out;
+}
+
+TEST(MotionNodePipeline, ServoSafetyStopPutsThePipelineInFault) {
+  // The other way round: a TPDO window of 10 us, shorter than any thread
+  // hand-over to the in-process drives, so the first cycle misses its TPDOs
+  // and the servo stops; the pipeline must then leave planning (fault).
+  const std::filesystem::path dir = std::filesystem::path(TT_BINARY_DIR) / "pipeline_cli_stop";
+  copyConfig(dir, {{"tpdo_wait_us: 1500", "tpdo_wait_us: 10"}});
+  int status = 0;
+  const std::string out = run(std::string(MOTION_NODE_BIN) + " --config-dir " + dir.string() +
+                                  " --pipeline --can-bus sim --port 0 --duration 1",
+                              status);
+  EXPECT_EQ(status, 0) << out;  // a safety stop is not a crash
+  EXPECT_NE(out.find("servo stopped: TPDO missing"), std::string::npos) << out;
+  EXPECT_NE(out.find("pipeline: state fault, tracked 0"), std::string::npos) << out;
 }
 
 TEST(MotionNodePipeline, BadPipelineConfigIsRefusedWithFileAndKey) {
