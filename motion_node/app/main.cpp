@@ -31,13 +31,15 @@ int main(int argc, char** argv) {
     tt::MonotonicClock clock;
     tt::motion_app::MotionNode node(settings, clock, std::cout);
     std::unique_ptr<tt::motion_app::PipelineComponentApi> pipeline;
-    if (cli.pipeline)
+    if (cli.pipeline) {
       pipeline = tt::motion_app::makePipelineComponent(cli.config_dir, clock, cli.ball_log);
+    }
     std::unique_ptr<tt::motion_app::ServoComponentApi> servo;
-    if (cli.servo)
+    if (cli.servo) {
       servo = tt::motion_app::makeServoComponent(
           {cli.config_dir, cli.can_bus, cli.can_interface, cli.servo_test_trajectory,
            cli.candump_log, pipeline ? &pipeline->referenceSource() : nullptr, cli.feedback_log});
+    }
     // The pipeline goes to fault when the servo stops on its own.
     if (pipeline) pipeline->watchServo(servo.get());
     if (pipeline) node.addComponent(std::move(pipeline));  // the node outlives both

@@ -48,12 +48,14 @@ std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
                  "servo, CAN bus) to FILE as JSON");
   try {
     app.parse(argc, argv);
-    if (!out.ball_log.empty() && !out.pipeline)
+    if (!out.ball_log.empty() && !out.pipeline) {
       throw CLI::ValidationError("--ball-log", "needs --pipeline");
+    }
     if (!out.feedback_log.empty() && !(out.servo || out.pipeline || !out.can_bus.empty() ||
-                                       !out.can_interface.empty() || out.servo_test_trajectory))
+                                       !out.can_interface.empty() || out.servo_test_trajectory)) {
       throw CLI::ValidationError("--feedback-log",
                                  "needs the servo (--servo, --pipeline or --can-bus)");
+    }
     out.servo = out.servo || out.pipeline || !out.can_bus.empty() || !out.can_interface.empty() ||
                 out.servo_test_trajectory;
   } catch (const CLI::ParseError& e) {

@@ -46,8 +46,10 @@ class PipelineComponent final : public PipelineComponentApi {
   // watch are kept to the millisecond.
   [[nodiscard]] Nanos pollPeriod() const noexcept override { return kNanosPerMilli; }
   void poll(Nanos now) noexcept override {
-    if (servo_ != nullptr && pipeline_.state() != pipeline::State::fault && servo_->safetyStopped())
+    if (servo_ != nullptr && pipeline_.state() != pipeline::State::fault &&
+        servo_->safetyStopped()) {
       pipeline_.onServoFault();
+    }
     pipeline_.poll(now);
     if (!log_) return;
     logChanges(now);

@@ -45,8 +45,9 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
   explicit ServoComponent(const ServoOptions& o)
       : options_(o), config_(servo::loadServoConfig(o.config_dir + "/can.yaml")) {
     if (!o.bus.empty()) {
-      if (o.bus != "sim" && o.bus != "socketcan")
+      if (o.bus != "sim" && o.bus != "socketcan") {
         throw std::invalid_argument("--can-bus " + o.bus + ": must be sim or socketcan");
+      }
       config_.bus = o.bus;
     }
     if (!o.interface.empty()) config_.interface = o.interface;
@@ -79,9 +80,10 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
     can::Bus* bus = nullptr;
     if (config_.bus == "socketcan") {
       socket_ = std::make_unique<can::SocketCanBus>();
-      if (auto ec = socket_->open({.interface = config_.interface}))
+      if (auto ec = socket_->open({.interface = config_.interface})) {
         throw std::runtime_error(
             fmt::format("CAN interface {}: {}", config_.interface, ec.message()));
+      }
       bus = socket_.get();
     } else {
       bus = startSimBus();
@@ -131,8 +133,9 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
       for (int i = 0; i < 500; ++i) {
         const auto s = loop_->state();
         if (s != servo::ServoState::running && s != servo::ServoState::stopping &&
-            s != servo::ServoState::enabling)
+            s != servo::ServoState::enabling) {
           break;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
       stop_ = true;
@@ -160,12 +163,14 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
         c.missed_tpdos, c.late_tpdos, c.overruns, period.p50 * 1e-3, period.p99 * 1e-3,
         period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
     if (loop_->stopReport().reason != servo::StopReason::none &&
-        loop_->stopReport().reason != servo::StopReason::requested)
+        loop_->stopReport().reason != servo::StopReason::requested) {
       out << loop_->describeStop() << "\n";
-    if (feedback_log_)
+    }
+    if (feedback_log_) {
       out << fmt::format("servo: feedback log {} rows to {} ({} dropped, {} write errors)\n",
                          feedback_log_->rows(), feedback_log_->path(), feedback_ring_->dropped(),
                          feedback_log_->errors());
+    }
   }
 
   void reportJson(std::ostream& out) const override {
@@ -196,8 +201,9 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
     sim_ = std::make_unique<can::SimBus>();
     if (!config_.candump_log.empty()) {
       candump_ = std::make_unique<can::CandumpWriter>();
-      if (auto ec = candump_->open(config_.candump_log, "sim0"))
+      if (auto ec = candump_->open(config_.candump_log, "sim0")) {
         throw std::runtime_error("candump log " + config_.candump_log + ": " + ec.message());
+      }
       sim_->setTap([this](const can::Frame& f) { candump_->write(f); });
     }
     master_ep_ = sim_->connect("master");

@@ -7,6 +7,7 @@
 //   tt_eval_prediction --data ../shared/data/mpi_ball_trajectories --plot eval.png
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <sstream>
 
@@ -75,9 +76,7 @@ void plot(const std::string& png, const std::vector<EvalRow>& ours,
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Prediction error vs lead time on recorded flights, with the naive reference"};
   std::string data_dir = std::string(TT_SHARED_DATA_DIR) + "/mpi_ball_trajectories";
   std::string config = std::string(TT_CONFIG_DIR) + "/ball.yaml";
@@ -207,4 +206,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+// Run-time errors are handled inside run(); what reaches here is CLI11's
+// construction error (a programming error) or std::bad_alloc.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_eval_prediction: %s\n", e.what());
+    return 1;
+  }
 }

@@ -104,6 +104,7 @@ std::vector<Flight> loadFlightsCsv(const std::string& path, const std::string& s
                      parseNumber(cells[cz], path, number));
   }
   std::vector<Flight> out;
+  out.reserve(flights.size());
   for (auto& [id, f] : flights) {
     out.push_back(std::move(f));
   }

@@ -6,13 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 
 #include "tt/ball/config.hpp"
 #include "tt/ball_fit/dataset.hpp"
 #include "tt/ball_fit/fit.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Least-squares fit of ball flight and bounce coefficients to recorded flights"};
   std::string data_dir;
   std::string csv;
@@ -121,4 +124,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+// Run-time errors are handled inside run(); what reaches here is CLI11's
+// construction error (a programming error) or std::bad_alloc.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_fit_ball: %s\n", e.what());
+    return 1;
+  }
 }

@@ -8,7 +8,9 @@
 
 #include "tt/rally/rally.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Closed-loop rally in one process: serves, pipeline, servo, emulated drives"};
   tt::rally::RallySettings settings;
   settings.config_dir = TT_CONFIG_DIR;
@@ -18,12 +20,16 @@ int main(int argc, char** argv) {
   app.add_option("--serves", serves, "serves to play (default: world.yaml's serves)")
       ->check(CLI::Range(1, 100000));
   app.add_option("--first", first, "index of the first serve")->check(CLI::Range(0, 100000));
-  app.add_option("--noise-mm", settings.observation_noise_m, "observation noise, 1 sigma (m)")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) * 1e-3); })
-      ->default_str("1.0");
-  app.add_option("--latency-ms", settings.vision_latency_s, "vision latency (capture to pipeline)")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) * 1e-3); })
-      ->default_str("10");
+  // Millimetres and milliseconds on the command line, SI inside; CLI11
+  // checks the numbers (a bad one is a usage error, not a crash).
+  double noise_mm = settings.observation_noise_m * 1e3;
+  double latency_ms = settings.vision_latency_s * 1e3;
+  app.add_option("--noise-mm", noise_mm, "observation noise, 1 sigma (mm)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--latency-ms", latency_ms, "vision latency, capture to pipeline (ms)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--noise-seed", settings.noise_seed, "seed of the observation noise");
   bool map = false;
   app.add_flag("--feasibility-map", map,
@@ -31,6 +37,8 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("--verbose", verbose, "log the pipeline's state transitions");
   CLI11_PARSE(app, argc, argv);
+  settings.observation_noise_m = noise_mm * 1e-3;
+  settings.vision_latency_s = latency_ms * 1e-3;
   spdlog::set_level(verbose ? spdlog::level::info : spdlog::level::warn);
   try {
     tt::rally::RallySim sim(settings);
@@ -52,4 +60,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+// Run-time errors are handled inside run(); what reaches here is CLI11's
+// construction error (a programming error) or std::bad_alloc.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_rally_sim: %s\n", e.what());
+    return 1;
+  }
 }

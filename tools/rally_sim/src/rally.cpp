@@ -151,16 +151,18 @@ ServeRun RallySim::play(int index) const {
     } else {
       world::JointSample j;
       j.t = worldTime(now);
-      for (int i = 0; i < kinematics::kJointCount; ++i)
+      for (int i = 0; i < kinematics::kJointCount; ++i) {
         j.q[i] = rig.loop().drive(static_cast<std::size_t>(i)).actual_rad;
+      }
       run.joints.push_back(j);
     }
     while (next < observations.size() && observations[next].deliver <= now) {
       pipe.onObservation(observations[next++].obs);
     }
     pipe.poll(now);
-    if (pipe.state() == pipeline::State::striking || pipe.state() == pipeline::State::recovering)
+    if (pipe.state() == pipeline::State::striking || pipe.state() == pipeline::State::recovering) {
       planned_strike = pipe.plannedStrikeTime();
+    }
     if (!measured_strike && planned_strike != 0 && now >= planned_strike && !run.joints.empty()) {
       measured_strike = true;
       const kinematics::Vector3 racket =
@@ -182,8 +184,9 @@ ServeRun RallySim::play(int index) const {
         std::fprintf(stderr, " cmd");
         for (int i = 0; i < 7; ++i) std::fprintf(stderr, " %.3f", qc[i]);
         std::fprintf(stderr, " plan qs");
-        for (int i = 0; i < 7; ++i)
+        for (int i = 0; i < 7; ++i) {
           std::fprintf(stderr, " %.3f", pipe.lastStrokeDiagnostics().stroke_position[i]);
+        }
         std::fprintf(stderr, "\n");
       }
       run.strike_time_error_s = worldTime(planned_strike) - serve.at_stroke_plane.t;
@@ -211,8 +214,9 @@ std::string feasibilityMap(const RallySim& sim, int serves) {
   const pipeline::PipelineModels& models = sim.models();
   const strike::ReturnPlanner planner(models.ball.model, models.ball.racket, models.strokes);
   ball::Vec3 incoming = ball::Vec3::Zero();
-  for (int i = 0; i < serves; ++i)
+  for (int i = 0; i < serves; ++i) {
     incoming += world::planServe(sim.world(), i).at_stroke_plane.velocity / serves;
+  }
   const kinematics::Matrix3 ready = kinematics::readyRacketPose(sim.arm()).linear();
   kinematics::Vector3 ready_euler;
   (void)geometry::zyzFromRotation(ready, ready_euler);

@@ -23,9 +23,7 @@ int runGnuplot(const std::filesystem::path& script) {
   return pclose(pipe);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Arm workspace: joint-space sampling, sections (PNG) and stroke-plane coverage"};
   std::string config = std::string(TT_CONFIG_DIR) + "/robot.yaml";
   std::string out_dir = "workspace_out";
@@ -65,7 +63,7 @@ int main(int argc, char** argv) {
       const auto& map = result.plane;
       for (int iz = 0; iz < map.nz; ++iz) {
         for (int iy = 0; iy < map.ny; ++iy) {
-          const auto c = static_cast<std::size_t>(iz * map.ny + iy);
+          const auto c = map.cell(iy, iz);
           plane << options.y_min + (iy + 0.5) * options.cell << ' '
                 << options.z_min + (iz + 0.5) * options.cell << ' ' << map.reached[c] << ' '
                 << map.facing[c] << '\n';
@@ -122,7 +120,7 @@ int main(int argc, char** argv) {
     double y_lo = 1e9, y_hi = -1e9, z_lo = 1e9, z_hi = -1e9;
     for (int iz = 0; iz < map.nz; ++iz) {
       for (int iy = 0; iy < map.ny; ++iy) {
-        if (map.facing[static_cast<std::size_t>(iz * map.ny + iy)] == 0) {
+        if (map.facing[map.cell(iy, iz)] == 0) {
           continue;
         }
         const double y = options.y_min + (iy + 0.5) * options.cell;
@@ -138,7 +136,7 @@ int main(int argc, char** argv) {
     for (int iz = map.nz - 1; iz >= 0; --iz) {
       std::printf("  z %4.2f |", options.z_min + (iz + 0.5) * options.cell);
       for (int iy = 0; iy < map.ny; ++iy) {
-        const auto c = static_cast<std::size_t>(iz * map.ny + iy);
+        const auto c = map.cell(iy, iz);
         std::putchar(map.facing[c] > 0 ? '#' : (map.reached[c] > 0 ? '+' : '.'));
       }
       std::printf("|\n");
@@ -157,6 +155,19 @@ int main(int argc, char** argv) {
           "the racket never reaches the stroke plane above the table facing the opponent\n");
     }
     return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tt_workspace: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+// Run-time errors are handled inside run(); what reaches here is CLI11's
+// construction error (a programming error) or std::bad_alloc.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tt_workspace: %s\n", e.what());
     return 1;

@@ -26,8 +26,8 @@ WorkspaceResult sampleWorkspace(const tt::kinematics::ArmModel& model, const Sam
   StrokePlaneMap& plane = result.plane;
   plane.ny = static_cast<int>(std::ceil((options.y_max - options.y_min) / options.cell));
   plane.nz = static_cast<int>(std::ceil((options.z_max - options.z_min) / options.cell));
-  plane.reached.assign(static_cast<std::size_t>(plane.ny * plane.nz), 0);
-  plane.facing.assign(static_cast<std::size_t>(plane.ny * plane.nz), 0);
+  plane.reached.assign(static_cast<std::size_t>(plane.ny) * static_cast<std::size_t>(plane.nz), 0);
+  plane.facing.assign(static_cast<std::size_t>(plane.ny) * static_cast<std::size_t>(plane.nz), 0);
 
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -51,7 +51,7 @@ WorkspaceResult sampleWorkspace(const tt::kinematics::ArmModel& model, const Sam
         p.z() < options.z_max && p.y() >= options.y_min && p.y() < options.y_max) {
       const int iy = static_cast<int>((p.y() - options.y_min) / options.cell);
       const int iz = static_cast<int>((p.z() - options.z_min) / options.cell);
-      const auto cell = static_cast<std::size_t>(iz * plane.ny + iy);
+      const auto cell = plane.cell(iy, iz);
       ++plane.reached[cell];
       if (facing) {
         ++plane.facing[cell];

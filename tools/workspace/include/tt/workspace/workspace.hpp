@@ -4,6 +4,7 @@
 // toward the opponent (face normal within `facing_angle` of -x, either side).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -33,6 +34,11 @@ struct StrokePlaneMap {
   std::vector<std::uint32_t> reached;            ///< samples per cell (ny * nz, row = z)
   std::vector<std::uint32_t> facing;             ///< of which facing the opponent
   [[nodiscard]] double coveredFraction() const;  ///< cells with a facing sample / all cells
+  /// The index of cell (iy, iz) in `reached` and `facing`.
+  [[nodiscard]] std::size_t cell(int iy, int iz) const noexcept {
+    return static_cast<std::size_t>(iz) * static_cast<std::size_t>(ny) +
+           static_cast<std::size_t>(iy);
+  }
 };
 
 struct WorkspaceResult {
