@@ -103,7 +103,11 @@ TEST(VisionAppTest, ObservationsReachALinkConsumer) {
   o.motion_port = consumer.port();
   const RunReport r = runVision(o);
   consumer.stop();
-  EXPECT_GT(r.published, 50U);
+  // How many are sent depends on how soon the link is ready (frames before
+  // that are dropped, not queued: stale balls are useless) and on the CPU
+  // in real time; what must hold is the accounting, and that some arrive.
+  EXPECT_GT(r.published, 0U);
+  EXPECT_EQ(r.published + r.publish_dropped, r.counts.observations);
   const std::lock_guard<std::mutex> lock(mutex);
   EXPECT_EQ(received.size(), r.published);
   for (const auto& d : received) {

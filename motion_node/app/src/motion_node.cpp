@@ -29,17 +29,17 @@ void MotionNode::addComponent(std::unique_ptr<Component> component) {
 }
 
 void MotionNode::handle(const link::DeliveredObservation& item) {
-  ++received_;
+  const std::uint64_t count = received_.fetch_add(1, std::memory_order_relaxed) + 1;
   last_ = item;
   if (recorder_) recorder_->write(item);
   for (auto& c : components_) c->onObservation(item);
   if (settings_.print_every > 0 &&
-      (received_ - 1) % static_cast<std::uint64_t>(settings_.print_every) == 0) {
+      (count - 1) % static_cast<std::uint64_t>(settings_.print_every) == 0) {
     const auto& o = item.observation;
     out_ << fmt::format(
         "received #{} from '{}' seq {} t_motion {:.6f} s pos ({:+.3f}, {:+.3f}, {:+.3f}) m "
         "age {:.1f} us\n",
-        received_, item.producerName(), o.sequence, toSeconds(o.capture_time), o.position_m[0],
+        count, item.producerName(), o.sequence, toSeconds(o.capture_time), o.position_m[0],
         o.position_m[1], o.position_m[2],
         static_cast<double>(item.receive_time - o.capture_time) * 1e-3);
   }
@@ -108,7 +108,7 @@ void MotionNode::reportJson(std::ostream& out) const {
   out << fmt::format(
       R"({{"motion_clock_ns": {}, "link": {{"state": "{}", "received": {}, "accepted": {}, )"
       R"("mailbox_overwritten": {}, "framing_errors": {}, "producers": [)",
-      now, link::toString(s.state), received_, s.connections_accepted, s.mailbox_overwritten,
+      now, link::toString(s.state), received(), s.connections_accepted, s.mailbox_overwritten,
       s.framing_errors);
   // Open and closed producers alike: the clock offset is what maps a
   // producer's stamps (e.g. vision_node's world epoch) onto the motion clock.
@@ -137,7 +137,7 @@ void MotionNode::report(std::ostream& out) const {
   out << fmt::format(
       "link: state {} | received {} | producers {} | accepted {} refused(allowlist {} limit {} "
       "hello {}) | closed(protocol {} peer {} dead {}) | mailbox overwritten {}\n",
-      link::toString(s.state), received_, s.peers.size(), s.connections_accepted,
+      link::toString(s.state), received(), s.peers.size(), s.connections_accepted,
       s.refused_allowlist, s.refused_too_many, s.refused_hello, s.closed_protocol, s.closed_by_peer,
       s.dead_peers, s.mailbox_overwritten);
   std::string drops;

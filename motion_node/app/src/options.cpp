@@ -1,6 +1,7 @@
 #include "tt/motion_app/options.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -8,17 +9,27 @@ namespace tt::motion_app {
 
 std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   CLI::App app{"motion_node: receives ball observations from vision_node or tt_replay"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   app.add_option("--config-dir", out.config_dir, "folder holding link.yaml")->capture_default_str();
   app.add_option("--listen", out.listen_address, "listen address (overrides link.yaml)");
   app.add_option("--port", out.port, "listen port (overrides link.yaml)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--record", out.record_path, "record every received observation to FILE");
   app.add_option("--duration", out.duration_s, "run for S seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(finite);
   app.add_option("--stats-interval", out.stats_interval_s,
                  "print link statistics every S seconds (0: only at exit)")
       ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite);
   app.add_option("--print-every", out.print_every, "print every Nth received observation (0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

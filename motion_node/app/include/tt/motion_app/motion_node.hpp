@@ -52,7 +52,10 @@ class MotionNode {
   void report(std::ostream& out) const;
   /// The same as one JSON object (link, producers, components' reportJson).
   void reportJson(std::ostream& out) const;
-  [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
+  /// Observations handled so far (readable from any thread).
+  [[nodiscard]] std::uint64_t received() const noexcept {
+    return received_.load(std::memory_order_relaxed);
+  }
 
  private:
   void handle(const link::DeliveredObservation& item);
@@ -64,7 +67,7 @@ class MotionNode {
   std::unique_ptr<link::TrackRecorder> recorder_;
   std::vector<std::unique_ptr<Component>> components_;
   std::vector<link::DeliveredObservation> batch_;
-  std::uint64_t received_ = 0;
+  std::atomic<std::uint64_t> received_{0};
   link::DeliveredObservation last_{};
 };
 
