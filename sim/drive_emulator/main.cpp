@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -28,6 +29,14 @@ extern "C" void onSignal(int /*signal*/) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Emulated CiA 402 servo drives on a SocketCAN bus (see docs/drive_emulator.md)"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string config_path = "config/drive_emulator.yaml";
   std::string interface;
   std::vector<int> nodes;
@@ -44,9 +53,11 @@ int run(int argc, char** argv) {
   app.add_option("--inject", injections,
                  "fault injection, e.g. kind=silent,node=3,at_s=2,duration_s=1 (repeatable)");
   app.add_option("--duration", duration_s, "seconds to run (0 = until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(finite);
   app.add_option("--status-period", status_period_s, "seconds between status lines (0 = none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(finite);
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--sched-fifo", sched_fifo,
                  "run at SCHED_FIFO with this priority (1-99; 0 = normal scheduling): the drives "

@@ -5,6 +5,7 @@
 //   tt_calibrate_stereo --left l01.jpg l02.jpg ... --right r01.jpg r02.jpg ...
 //       --cols 9 --rows 6 --square 0.025 --out config/cameras.yaml
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -18,6 +19,14 @@
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"Chessboard stereo calibration into config/cameras.yaml"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::vector<std::string> left_files, right_files;
   tt::calibration::ChessboardSpec spec;
   std::string out = "cameras.yaml";
@@ -27,7 +36,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2, 100));
   app.add_option("--rows", spec.inner_corners.height, "inner corners per column")
       ->check(CLI::Range(2, 100));
-  app.add_option("--square", spec.square_size_m, "square size (m)")->check(CLI::Range(1e-4, 10.0));
+  app.add_option("--square", spec.square_size_m, "square size (m)")
+      ->check(CLI::Range(1e-4, 10.0))
+      ->check(finite);
   app.add_option("--out", out, "output YAML (tt_camera's cameras.yaml format)");
   CLI11_PARSE(app, argc, argv);
   if (left_files.size() != right_files.size()) {

@@ -2,6 +2,7 @@
 // trajectory (position, ZYZ Euler angles, velocity) and the joint trajectories
 // as a PNG through gnuplot. Default: the paper's loop stroke (section 5).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -19,6 +20,14 @@
 int main(int argc, char** argv) {
   using namespace tt::kinematics;
   CLI::App app{"Plan a stroke and plot racket and joint trajectories (PNG)"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string config = std::string(TT_CONFIG_DIR) + "/robot.yaml";
   std::string out_dir = "plot_stroke_out";
   double stroke_time = 0.364;
@@ -29,12 +38,19 @@ int main(int argc, char** argv) {
   std::vector<double> omega{-3.2984, -0.5044, -3.5253};
   app.add_option("--config", config, "robot.yaml")->check(CLI::ExistingFile);
   app.add_option("--out-dir", out_dir, "folder for data, gnuplot script and PNG");
-  app.add_option("--time", stroke_time, "stroke time T, s")->check(CLI::Range(0.05, 2.0));
+  app.add_option("--time", stroke_time, "stroke time T, s")
+      ->check(CLI::Range(0.05, 2.0))
+      ->check(finite);
   app.add_option("--position", position_s, "racket centre at T in the shoulder frame S, m")
-      ->expected(3);
-  app.add_option("--euler", euler, "racket ZYZ Euler angles at T, rad")->expected(3);
-  app.add_option("--velocity", velocity, "racket linear velocity at T, m/s")->expected(3);
-  app.add_option("--omega", omega, "racket angular velocity at T, rad/s")->expected(3);
+      ->expected(3)
+      ->check(finite);
+  app.add_option("--euler", euler, "racket ZYZ Euler angles at T, rad")->expected(3)->check(finite);
+  app.add_option("--velocity", velocity, "racket linear velocity at T, m/s")
+      ->expected(3)
+      ->check(finite);
+  app.add_option("--omega", omega, "racket angular velocity at T, rad/s")
+      ->expected(3)
+      ->check(finite);
   CLI11_PARSE(app, argc, argv);
 
   try {

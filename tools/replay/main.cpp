@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <iostream>
 
@@ -27,6 +28,14 @@ extern "C" void onSignal(int /*signal*/) {
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"tt_replay: stream a recorded, CSV or generated ball track to a motion_node"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string track_path;
   std::string config_dir = "config";
   std::string host;
@@ -43,7 +52,11 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("track", track_path, "track file: motion_node recording or CSV t,x,y,z");
   auto* gen = app.add_flag("--generate-serve", generate, "stream a generated serve instead");
-  app.add_option("--seed", seed, "serve generator seed")->capture_default_str()->needs(gen);
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  app.add_option("--seed", seed, "serve generator seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->needs(gen);
   app.add_option("--config-dir", config_dir, "folder with link.yaml and ball.yaml")
       ->capture_default_str();
   app.add_option("--host", host, "motion_node address (overrides link.yaml)");
@@ -52,7 +65,8 @@ int main(int argc, char** argv) {
   app.add_option("--node-name", node_name, "name in the hello")->capture_default_str();
   app.add_option("--speed", speed, "time scale of the original timing (2 = twice as fast)")
       ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite);
   app.add_flag("--fast", fast, "as fast as possible (no timing), losing nothing");
   app.add_option("--loops", loops, "passes over the track")
       ->check(CLI::PositiveNumber)
@@ -63,7 +77,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--wait", wait_s, "seconds to wait for the motion_node connection")
       ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

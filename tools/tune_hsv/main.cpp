@@ -9,6 +9,7 @@
 //   tt_tune_hsv --ball 312,200,9 frame.png    (ball position given by hand,
 //                                             when the thresholds miss it)
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 
@@ -23,6 +24,14 @@
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"HSV statistics of the ball pixels and suggested detector thresholds"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::vector<std::string> images;
   std::string config_dir = TT_CONFIG_DIR;
   std::string out = "hsv_histogram.png";
@@ -37,7 +46,9 @@ int main(int argc, char** argv) {
                  "u,v,radius of the ball (px) in every image, instead of "
                  "detecting it")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->check(finite)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--synthetic", synthetic, "render this many frames of a ball crossing the table")
       ->check(CLI::Range(0, 10000));
   CLI11_PARSE(app, argc, argv);

@@ -4,6 +4,7 @@
 // --truth DIR` renders world_sim's serves instead (the simulated rally). See
 // docs/vision.md.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 
 #include "tt/capture/frame_source.hpp"
@@ -15,6 +16,14 @@
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App cli{"vision_node: stereo ball detection and triangulation"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   tt::vision_app::AppOptions o;
   o.config_dir = TT_DEFAULT_CONFIG_DIR;
   o.realtime = true;
@@ -29,11 +38,13 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   cli.add_option("--world-start-delay-s", o.world_start_delay_s,
                  "world, real time: world t = 0 this long after start-up (default 1 s)")
-      ->check(CLI::Range(0.0, 600.0));
+      ->check(CLI::Range(0.0, 600.0))
+      ->check(finite);
   cli.add_option("--duration", o.duration_s,
                  "synthetic/world: stop after this much session time (s; default: the last "
                  "serve's end)")
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(CLI::Range(0.001, 1e6))
+      ->check(finite);
   cli.add_option("--observations-out", o.observations_out,
                  "write every observation as CSV here at exit (world_t_s with --source world)");
   cli.add_option("--recording", o.recording, "folder of a recorded sequence (--source recorded)");
@@ -44,17 +55,23 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-publish", no_publish, "do not connect to a motion_node");
   cli.add_option("--serves", o.serves, "synthetic: number of generated serves")
       ->check(CLI::Range(1, 100000));
-  cli.add_option("--seed", o.seed, "synthetic: serve and noise seed");
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  cli.add_option("--seed", o.seed, "synthetic: serve and noise seed")
+      ->check(CLI::NonNegativeNumber);
   cli.add_flag("--realtime,!--fast", o.realtime,
                "pace at 125 fps (default) or run as fast as possible (--fast)");
   cli.add_option("--speed-min", o.speed_min, "synthetic: serve speed min (m/s)")
-      ->check(CLI::Range(0.5, 40.0));
+      ->check(CLI::Range(0.5, 40.0))
+      ->check(finite);
   cli.add_option("--speed-max", o.speed_max, "synthetic: serve speed max (m/s)")
-      ->check(CLI::Range(0.5, 40.0));
+      ->check(CLI::Range(0.5, 40.0))
+      ->check(finite);
   cli.add_option("--noise", o.noise_sigma, "synthetic: sensor noise sigma (8-bit levels)")
-      ->check(CLI::Range(0.0, 50.0));
+      ->check(CLI::Range(0.0, 50.0))
+      ->check(finite);
   cli.add_option("--drop", o.drop_probability, "synthetic: per-camera frame drop probability")
-      ->check(CLI::Range(0.0, 0.5));
+      ->check(CLI::Range(0.0, 0.5))
+      ->check(finite);
   cli.add_flag("--quiet", o.quiet, "no progress lines");
   CLI11_PARSE(cli, argc, argv);
   o.publish = !no_publish;

@@ -12,6 +12,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -30,6 +31,14 @@ extern "C" void onSignal(int /*signal*/) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Record a SocketCAN interface in candump -L format, reading in bursts"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string interface = "vcan0";
   std::string output;
   double read_period_ms = 20.0;
@@ -39,12 +48,14 @@ int run(int argc, char** argv) {
   app.add_option("-i,--interface", interface, "SocketCAN interface");
   app.add_option("-o,--output", output, "log file (candump -L format)")->required();
   app.add_option("--read-period-ms", read_period_ms, "sleep between two reads of the socket")
-      ->check(CLI::Range(0.1, 1000.0));
+      ->check(CLI::Range(0.1, 1000.0))
+      ->check(finite);
   app.add_option("--buffer-bytes", buffer_bytes,
                  "socket receive buffer: room for every frame of one read period")
       ->check(CLI::Range(1 << 16, 1 << 28));
   app.add_option("--duration", duration_s, "seconds to record (0 = until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(finite);
   app.add_option("--sched-fifo", sched_fifo,
                  "run at SCHED_FIFO with this priority (1-99; 0 = normal): a recorder starved "
                  "longer than its buffer lasts loses frames")

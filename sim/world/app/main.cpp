@@ -211,7 +211,9 @@ int runScore(const WorldConfig& config, const ScoreInputs& in) {
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"world_sim: serves, truth and scoring of the simulated rally"};
-  app.require_subcommand(1);
+  // At most one; none is reported below (CLI11's "A subcommand is required"
+  // would hide a misspelt one, which is reported as not expected).
+  app.require_subcommand(0, 1);
   std::string config_path = "config/world.yaml";
   std::string log_level = "info";
   app.add_option("--config", config_path, "world config (YAML)")->check(CLI::ExistingFile);
@@ -244,8 +246,10 @@ int main(int argc, char** argv) {
       ->add_option("--world-epoch", in.world_epoch_path,
                    "vision_node's world_epoch_ns.txt (default: <truth>/world_epoch_ns.txt)")
       ->check(CLI::ExistingFile);
-  score->add_option("--epoch-ns", in.epoch_ns,
-                    "motion-clock time (ns) of world t = 0 (instead of --world-epoch)");
+  score
+      ->add_option("--epoch-ns", in.epoch_ns,
+                   "motion-clock time (ns) of world t = 0 (instead of --world-epoch)")
+      ->check(CLI::Number);
   score
       ->add_option("--motion-stats", in.stats_path,
                    "motion_node --stats-json: clock offset, latency per stage, CAN bus")
@@ -259,6 +263,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   CLI11_PARSE(app, argc, argv);
+  if (!*serve && !*score) {
+    std::cerr << "world_sim: give a subcommand: serve or score (--help)\n";
+    return 2;
+  }
   try {
     tt::log::setup("world_sim", log_level);
     WorldConfig config = loadWorldConfig(config_path);

@@ -6,6 +6,7 @@
 //
 //   tt_eval_prediction --data ../shared/data/mpi_ball_trajectories --plot eval.png
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -78,6 +79,14 @@ void plot(const std::string& png, const std::vector<EvalRow>& ours,
 
 int run(int argc, char** argv) {
   CLI::App app{"Prediction error vs lead time on recorded flights, with the naive reference"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string data_dir = std::string(TT_SHARED_DATA_DIR) + "/mpi_ball_trajectories";
   std::string config = std::string(TT_CONFIG_DIR) + "/ball.yaml";
   std::string bounce = "linear";
@@ -108,12 +117,20 @@ int run(int argc, char** argv) {
   app.add_flag("--config-settings", config_settings,
                "run the estimator with the config's settings as they are (the simulator's) "
                "instead of the real-flight settings");
-  app.add_option("--sigma", sigma, "override the estimator's measurement sigma (m)");
-  app.add_option("--accel-noise", accel_noise, "override the estimator's process noise");
+  app.add_option("--sigma", sigma, "override the estimator's measurement sigma (m)")
+      ->check(finite)
+      ->check(CLI::PositiveNumber);
+  app.add_option("--accel-noise", accel_noise, "override the estimator's process noise")
+      ->check(finite)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--bounce-sigma", bounce_sigma,
-                 "override the estimator's bounce_velocity_sigma (m/s)");
+                 "override the estimator's bounce_velocity_sigma (m/s)")
+      ->check(finite)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--bounce-height-sigma", bounce_height_sigma,
-                 "override the estimator's bounce_height_sigma_m (m)");
+                 "override the estimator's bounce_height_sigma_m (m)")
+      ->check(finite)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--plot", png, "write a PNG of error vs lead time here");
   CLI11_PARSE(app, argc, argv);
   try {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -12,6 +13,14 @@ namespace {
 
 int run(int argc, char** argv) {
   CLI::App app{"Closed-loop rally in one process: serves, pipeline, servo, emulated drives"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   tt::rally::RallySettings settings;
   settings.config_dir = TT_CONFIG_DIR;
   int serves = 0;
@@ -26,11 +35,15 @@ int run(int argc, char** argv) {
   double latency_ms = settings.vision_latency_s * 1e3;
   app.add_option("--noise-mm", noise_mm, "observation noise, 1 sigma (mm)")
       ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite);
   app.add_option("--latency-ms", latency_ms, "vision latency, capture to pipeline (ms)")
       ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  app.add_option("--noise-seed", settings.noise_seed, "seed of the observation noise");
+      ->capture_default_str()
+      ->check(finite);
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  app.add_option("--noise-seed", settings.noise_seed, "seed of the observation noise")
+      ->check(CLI::NonNegativeNumber);
   bool map = false;
   app.add_flag("--feasibility-map", map,
                "print where on the stroke plane the configured stroke is feasible, then exit");

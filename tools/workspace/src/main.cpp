@@ -25,6 +25,14 @@ int runGnuplot(const std::filesystem::path& script) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Arm workspace: joint-space sampling, sections (PNG) and stroke-plane coverage"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string config = std::string(TT_CONFIG_DIR) + "/robot.yaml";
   std::string out_dir = "workspace_out";
   tt::workspace::SampleOptions options;
@@ -32,8 +40,9 @@ int run(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "folder for data, gnuplot script and PNGs");
   app.add_option("--samples", options.samples, "joint-space samples")
       ->check(CLI::Range(1000, 100000000));
-  app.add_option("--seed", options.seed, "random seed");
-  app.add_option("--plane-x", options.stroke_plane_x, "stroke plane x, m");
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  app.add_option("--seed", options.seed, "random seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--plane-x", options.stroke_plane_x, "stroke plane x, m")->check(finite);
   CLI11_PARSE(app, argc, argv);
 
   try {
