@@ -135,6 +135,11 @@ std::vector<BadInput> allCases() {
     c.push_back(
         {b, t, {"--config-dir", "{empty}", "--port", "0", "--duration", "0.1"}, "link.yaml"});
     c.push_back({b, t, {"--config-dir", TT_CONFIG_DIR, "--listen", "abc", "--port", "0"}, "abc"});
+    c.push_back({b,
+                 t,
+                 {"--config-dir", TT_CONFIG_DIR, "--port", "0", "--duration", "0.1", "--stats-json",
+                  "/dev/null/x"},
+                 "/dev/null/x"});
     c.push_back(
         {b, t, {"--config-dir", TT_CONFIG_DIR, "--record", "{cfg}", "--port", "0"}, TT_CONFIG_DIR});
   }
@@ -164,6 +169,15 @@ std::vector<BadInput> allCases() {
     c.push_back({b, t, {"--speed-min", "10", "--speed-max", "5"}, "--speed-min"});
     c.push_back({b,
                  t,
+                 {"--no-publish", "--fast", "--duration", "0.1", "--record", "/dev/null/x"},
+                 "/dev/null/x"});
+    c.push_back(
+        {b,
+         t,
+         {"--no-publish", "--fast", "--duration", "0.1", "--observations-out", "/dev/null/x"},
+         "/dev/null/x"});
+    c.push_back({b,
+                 t,
                  {"--source", "recorded", "--recording", "/nonexistent", "--no-publish"},
                  "/nonexistent"});
   }
@@ -181,6 +195,7 @@ std::vector<BadInput> allCases() {
     c.push_back({b, t, {"--config", "/nonexistent", "serve"}, "/nonexistent"});
     c.push_back({b, t, {"--config", "{cfg}", "serve", "--out", "{out}"}, TT_CONFIG_DIR});
     c.push_back({b, t, {"--config", "/dev/null", "serve", "--out", "{out}"}, "/dev/null"});
+    c.push_back({b, t, {"--config", world, "serve", "--out", "/dev/null/x"}, "/dev/null/x"});
     c.push_back(
         {b, t, {"--config", world, "--log-level", "loud", "serve", "--out", "{out}"}, "loud"});
     addNumeric(c, b, t, {"--config", world, "serve", "--out", "{out}"}, "--serves", {},
