@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -328,9 +329,24 @@ int run(int argc, char** argv) {
   double rate = 2000;
   std::uint64_t count = 1'000'000;
   bool veth = false;
-  app.add_option("--samples", samples, "latency samples per path")->capture_default_str();
-  app.add_option("--rate", rate, "latency send rate (Hz)")->capture_default_str();
-  app.add_option("--count", count, "observations for the throughput run")->capture_default_str();
+  // CLI11's Range lets "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
+  app.add_option("--samples", samples, "latency samples per path")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100'000'000}))
+      ->capture_default_str();
+  app.add_option("--rate", rate, "latency send rate (Hz)")
+      ->check(CLI::Range(1.0, 1e6))
+      ->check(finite)
+      ->capture_default_str();
+  app.add_option("--count", count, "observations for the throughput run")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
+      ->capture_default_str();
   app.add_flag("--veth", veth, "also measure over a veth pair between two namespaces (root)");
   CLI11_PARSE(app, argc, argv);
   tt::log::setup("tt_link_bench", "warn");

@@ -18,6 +18,10 @@ foreach(bin IN LISTS tt_cli_binaries)
 endforeach()
 # bench/ is added after tests/: its targets do not exist yet, the generator
 # expression and the dependency are resolved at generate time.
+if(TT_BUILD_BENCH)
+  list(APPEND tt_cli_defs "TT_BIN_TT_LINK_BENCH=\"$<TARGET_FILE:tt_link_bench>\"")
+  list(APPEND tt_cli_deps tt_link_bench)
+endif()
 if(TT_BUILD_BENCH AND TARGET tt_drive_sim)
   list(APPEND tt_cli_defs "TT_BIN_SERVO_TIMING=\"$<TARGET_FILE:servo_timing>\"")
   list(APPEND tt_cli_deps servo_timing)

@@ -458,6 +458,16 @@ std::vector<BadInput> allCases() {
     c.push_back({b, t, {"--config", "{cfg}", "--cycles", "10"}, TT_CONFIG_DIR});
   }
 #endif
+#ifdef TT_BIN_TT_LINK_BENCH
+  {
+    const std::string b = TT_BIN_TT_LINK_BENCH;
+    const std::string t = "tt_link_bench";
+    addUnknownOption(c, b, t);
+    addNumeric(c, b, t, {}, "--samples", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--rate", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--count", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+  }
+#endif
   return c;
 }
 
