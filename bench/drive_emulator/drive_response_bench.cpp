@@ -7,6 +7,7 @@
 // process).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,6 +20,14 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"SYNC-to-TPDO response time of 7 emulated drives"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string bus_kind = "sim";
   std::string interface = "vcan0";
   int cycles = 1000;
@@ -28,8 +37,11 @@ int main(int argc, char** argv) {
   app.add_option("--interface", interface, "SocketCAN interface");
   app.add_option("--cycles", cycles, "cycles to measure")->check(CLI::Range(10, 10000000));
   app.add_option("--wait-us", wait_us, "longest wait for the TPDOs (below the period)")
-      ->check(CLI::Range(10.0, 1e6));
-  app.add_option("--period-ms", period_ms, "cycle period")->check(CLI::Range(0.5, 1000.0));
+      ->check(CLI::Range(10.0, 1e6))
+      ->check(finite);
+  app.add_option("--period-ms", period_ms, "cycle period")
+      ->check(CLI::Range(0.5, 1000.0))
+      ->check(finite);
   CLI11_PARSE(app, argc, argv);
 
   tt::can::SimBus sim;

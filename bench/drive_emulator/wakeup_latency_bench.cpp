@@ -8,6 +8,7 @@
 // deadline resynchronises the loop).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,6 +20,14 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"3 ms loop wake-up latency while writing 15 CAN frames per cycle"};
+  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
+  const CLI::Validator finite(
+      [](std::string& s) {
+        double v = 0.0;
+        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
+                                                                   : "not a finite number: " + s;
+      },
+      "FINITE");
   std::string bus_kind = "sim";
   std::string interface = "vcan0";
   int cycles = 2000;
@@ -26,7 +35,9 @@ int main(int argc, char** argv) {
   app.add_option("--bus", bus_kind, "sim or socketcan")->check(CLI::IsMember({"sim", "socketcan"}));
   app.add_option("--interface", interface, "SocketCAN interface");
   app.add_option("--cycles", cycles, "cycles to measure")->check(CLI::Range(10, 10000000));
-  app.add_option("--period-ms", period_ms, "loop period")->check(CLI::Range(0.1, 1000.0));
+  app.add_option("--period-ms", period_ms, "loop period")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->check(finite);
   CLI11_PARSE(app, argc, argv);
 
   tt::can::SimBus sim;

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 2026;
   std::string config_dir = TT_CONFIG_DIR;
   app.add_option("--serves", serves, "number of serves (4-10 m/s)")->check(CLI::Range(1, 500));
-  app.add_option("--seed", seed, "serve generator seed");
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  app.add_option("--seed", seed, "serve generator seed")->check(CLI::NonNegativeNumber);
   app.add_option("--config-dir", config_dir, "folder with cameras.yaml, vision.yaml, ...");
   CLI11_PARSE(app, argc, argv);
 

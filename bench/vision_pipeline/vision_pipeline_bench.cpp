@@ -52,7 +52,8 @@ int run(int argc, char** argv) {
   cli.add_option("--serves", serves, "serves for the accuracy run")->check(CLI::Range(1, 10000));
   cli.add_option("--realtime-serves", realtime_serves, "serves for the latency run")
       ->check(CLI::Range(1, 1000));
-  cli.add_option("--seed", seed, "first serve seed");
+  // CLI11 reads "-1" into an unsigned seed as 2^64 - 1 and "" as 0.
+  cli.add_option("--seed", seed, "first serve seed")->check(CLI::NonNegativeNumber);
   cli.add_option("--config-dir", config_dir, "config folder")->check(CLI::ExistingDirectory);
   CLI11_PARSE(cli, argc, argv);
 

@@ -458,6 +458,47 @@ std::vector<BadInput> allCases() {
     c.push_back({b, t, {"--config", "{cfg}", "--cycles", "10"}, TT_CONFIG_DIR});
   }
 #endif
+#ifdef TT_BIN_DRIVE_RESPONSE_BENCH
+  {
+    const std::string b = TT_BIN_DRIVE_RESPONSE_BENCH;
+    const std::string t = "drive_response_bench";
+    addUnknownOption(c, b, t);
+    addNumeric(c, b, t, {}, "--cycles", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--wait-us");
+    addNumeric(c, b, t, {}, "--period-ms");
+    c.push_back({b, t, {"--bus", "pcan"}, "--bus"});
+  }
+#endif
+#ifdef TT_BIN_WAKEUP_LATENCY_BENCH
+  {
+    const std::string b = TT_BIN_WAKEUP_LATENCY_BENCH;
+    const std::string t = "wakeup_latency_bench";
+    addUnknownOption(c, b, t);
+    addNumeric(c, b, t, {}, "--cycles", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--period-ms");
+    c.push_back({b, t, {"--bus", "pcan"}, "--bus"});
+  }
+#endif
+#ifdef TT_BIN_TT_VISION_DETECT_BENCH
+  {
+    const std::string b = TT_BIN_TT_VISION_DETECT_BENCH;
+    const std::string t = "tt_vision_detect_bench";
+    addUnknownOption(c, b, t);
+    addNumeric(c, b, t, {}, "--serves", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--seed", {}, {"abc", "1e999", "-1", ""});
+  }
+#endif
+#ifdef TT_BIN_TT_VISION_PIPELINE_BENCH
+  {
+    const std::string b = TT_BIN_TT_VISION_PIPELINE_BENCH;
+    const std::string t = "tt_vision_pipeline_bench";
+    addUnknownOption(c, b, t);
+    addNumeric(c, b, t, {}, "--serves", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--realtime-serves", {}, {"abc", "1e999", "nan", "-1", "0", ""});
+    addNumeric(c, b, t, {}, "--seed", {}, {"abc", "1e999", "-1", ""});
+    c.push_back({b, t, {"--config-dir", "/nonexistent"}, "/nonexistent"});
+  }
+#endif
 #ifdef TT_BIN_TT_LINK_BENCH
   {
     const std::string b = TT_BIN_TT_LINK_BENCH;
