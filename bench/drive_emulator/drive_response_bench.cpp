@@ -15,19 +15,13 @@
 
 #include "tt/can/sim_bus.hpp"
 #include "tt/can/socketcan_bus.hpp"
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/time.hpp"
 #include "tt/drive_sim/emulator.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"SYNC-to-TPDO response time of 7 emulated drives"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string bus_kind = "sim";
   std::string interface = "vcan0";
   int cycles = 1000;

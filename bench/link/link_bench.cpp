@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/log.hpp"
 #include "tt/link/consumer.hpp"
 #include "tt/link/producer.hpp"
@@ -329,14 +330,7 @@ int run(int argc, char** argv) {
   double rate = 2000;
   std::uint64_t count = 1'000'000;
   bool veth = false;
-  // CLI11's Range lets "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   app.add_option("--samples", samples, "latency samples per path")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100'000'000}))
       ->capture_default_str();

@@ -16,6 +16,7 @@
 
 #include "tt/can/socketcan_bus.hpp"
 #include "tt/can/tx_batch_bus.hpp"
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/log.hpp"
 #include "tt/drive_sim/emulator.hpp"
 #include "tt/drive_sim/emulator_config.hpp"
@@ -29,14 +30,7 @@ extern "C" void onSignal(int /*signal*/) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Emulated CiA 402 servo drives on a SocketCAN bus (see docs/drive_emulator.md)"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string config_path = "config/drive_emulator.yaml";
   std::string interface;
   std::vector<int> nodes;

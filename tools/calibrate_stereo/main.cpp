@@ -13,20 +13,14 @@
 
 #include "tt/calibration/stereo_calibration.hpp"
 #include "tt/camera/stereo_rig.hpp"
+#include "tt/core/cli_checks.hpp"
 
 // Errors of the run are caught below; CLI11 throws before that only for a
 // programming error (a duplicate option), which std::terminate reports.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"Chessboard stereo calibration into config/cameras.yaml"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::vector<std::string> left_files, right_files;
   tt::calibration::ChessboardSpec spec;
   std::string out = "cameras.yaml";

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tt/core/cli_checks.hpp"
 #include "tt/geometry/euler_zyz.hpp"
 #include "tt/kinematics/forward_kinematics.hpp"
 #include "tt/kinematics/stroke.hpp"
@@ -20,14 +21,7 @@
 int main(int argc, char** argv) {
   using namespace tt::kinematics;
   CLI::App app{"Plan a stroke and plot racket and joint trajectories (PNG)"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string config = std::string(TT_CONFIG_DIR) + "/robot.yaml";
   std::string out_dir = "plot_stroke_out";
   double stroke_time = 0.364;

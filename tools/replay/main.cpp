@@ -8,6 +8,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/config.hpp"
 #include "tt/core/log.hpp"
 #include "tt/link/link_config.hpp"
@@ -28,14 +29,7 @@ extern "C" void onSignal(int /*signal*/) {
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"tt_replay: stream a recorded, CSV or generated ball track to a motion_node"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string track_path;
   std::string config_dir = "config";
   std::string host;

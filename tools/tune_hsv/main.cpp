@@ -15,6 +15,7 @@
 
 #include "hsv_histogram.hpp"
 #include "tt/camera/stereo_rig.hpp"
+#include "tt/core/cli_checks.hpp"
 #include "tt/detection/detector.hpp"
 #include "tt/synthetic_stereo/render_settings.hpp"
 #include "tt/synthetic_stereo/stereo_renderer.hpp"
@@ -24,14 +25,7 @@
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"HSV statistics of the ball pixels and suggested detector thresholds"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::vector<std::string> images;
   std::string config_dir = TT_CONFIG_DIR;
   std::string out = "hsv_histogram.png";

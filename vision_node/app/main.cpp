@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "tt/capture/frame_source.hpp"
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/config.hpp"
 #include "tt/vision_app/app.hpp"
 
@@ -16,14 +17,7 @@
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App cli{"vision_node: stereo ball detection and triangulation"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   tt::vision_app::AppOptions o;
   o.config_dir = TT_DEFAULT_CONFIG_DIR;
   o.realtime = true;

@@ -5,18 +5,13 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "tt/core/cli_checks.hpp"
+
 namespace tt::motion_app {
 
 std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   CLI::App app{"motion_node: receives ball observations from vision_node or tt_replay"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   app.add_option("--config-dir", out.config_dir, "folder holding link.yaml")->capture_default_str();
   app.add_option("--listen", out.listen_address, "listen address (overrides link.yaml)");
   app.add_option("--port", out.port, "listen port (overrides link.yaml)")

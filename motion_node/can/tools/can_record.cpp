@@ -21,6 +21,7 @@
 
 #include "tt/can/candump_log.hpp"
 #include "tt/can/socketcan_bus.hpp"
+#include "tt/core/cli_checks.hpp"
 
 namespace {
 
@@ -31,14 +32,7 @@ extern "C" void onSignal(int /*signal*/) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Record a SocketCAN interface in candump -L format, reading in bursts"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string interface = "vcan0";
   std::string output;
   double read_period_ms = 20.0;

@@ -16,6 +16,7 @@
 #include "tt/ball_fit/dataset.hpp"
 #include "tt/ball_fit/evaluation.hpp"
 #include "tt/ball_fit/fit.hpp"
+#include "tt/core/cli_checks.hpp"
 
 namespace {
 
@@ -79,14 +80,7 @@ void plot(const std::string& png, const std::vector<EvalRow>& ours,
 
 int run(int argc, char** argv) {
   CLI::App app{"Prediction error vs lead time on recorded flights, with the naive reference"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string data_dir = std::string(TT_SHARED_DATA_DIR) + "/mpi_ball_trajectories";
   std::string config = std::string(TT_CONFIG_DIR) + "/ball.yaml";
   std::string bounce = "linear";

@@ -7,20 +7,14 @@
 #include <cstdio>
 #include <exception>
 
+#include "tt/core/cli_checks.hpp"
 #include "tt/rally/rally.hpp"
 
 namespace {
 
 int run(int argc, char** argv) {
   CLI::App app{"Closed-loop rally in one process: serves, pipeline, servo, emulated drives"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   tt::rally::RallySettings settings;
   settings.config_dir = TT_CONFIG_DIR;
   int serves = 0;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "tt/core/cli_checks.hpp"
 #include "tt/core/config.hpp"
 #include "tt/kinematics/arm_model.hpp"
 #include "tt/workspace/workspace.hpp"
@@ -25,14 +26,7 @@ int runGnuplot(const std::filesystem::path& script) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Arm workspace: joint-space sampling, sections (PNG) and stroke-plane coverage"};
-  // CLI11's Range and NonNegativeNumber let "nan" through (NaN compares false).
-  const CLI::Validator finite(
-      [](std::string& s) {
-        double v = 0.0;
-        return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string{}
-                                                                   : "not a finite number: " + s;
-      },
-      "FINITE");
+  const CLI::Validator finite = tt::cli::finiteNumber();
   std::string config = std::string(TT_CONFIG_DIR) + "/robot.yaml";
   std::string out_dir = "workspace_out";
   tt::workspace::SampleOptions options;
