@@ -2,11 +2,13 @@
 // trajectory streamer, statistics.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <regex>
+#include <thread>
 
 #include "tt/core/config.hpp"
 #include "tt/servo/cycle_stats.hpp"
@@ -155,6 +157,43 @@ TEST(ReferenceLimiter, DecelerationToHoldStopsInVOverA) {
   EXPECT_NEAR((steps + 1) * 0.003, v0 / 20.0, 0.0061);
   EXPECT_NEAR(lim.position()[0] - q0, v0 * v0 / 40.0, 2.0 * 0.003 * v0);
   EXPECT_EQ(lim.maxSpeed(), 0.0);
+}
+
+// The servo thread writes its statistics while motion_node's main thread
+// prints them: every value a reader sees is whole and counters never go
+// back (and ThreadSanitizer, scripts/build.sh tsan, sees no race here).
+TEST(CycleStats, ReadWhileTheServoThreadWritesSeesWholeGrowingValues) {
+  CycleStats stats(1024);
+  constexpr int kCycles = 200000;
+  std::atomic<bool> done{false};
+  std::thread servo([&] {
+    for (int k = 1; k <= kCycles; ++k) {
+      stats.period.add(3'000'000 + k % 1000);
+      ++stats.counters.cycles;
+      stats.counters.missed_tpdos += 2;
+    }
+    done.store(true);
+  });
+  std::uint64_t last_cycles = 0;
+  int reads = 0;
+  while (!done.load() || reads == 0) {
+    const std::uint64_t cycles = stats.counters.cycles;
+    EXPECT_GE(cycles, last_cycles);
+    last_cycles = cycles;
+    const auto summary = stats.period.summary();
+    if (summary.count > 0) {
+      EXPECT_GE(summary.min, 3'000'000);  // never a half-written sample
+      EXPECT_LT(summary.max, 3'001'000);
+    }
+    ++reads;
+  }
+  servo.join();
+  EXPECT_EQ(stats.counters.cycles.load(), static_cast<std::uint64_t>(kCycles));
+  EXPECT_EQ(stats.counters.missed_tpdos.load(), 2U * kCycles);
+  EXPECT_EQ(stats.period.size(), 1024U);  // the ring keeps the last 1024
+  const auto last = stats.period.summary();
+  EXPECT_EQ(last.max, 3'000'999);
+  EXPECT_EQ(last.min, 3'000'000);
 }
 
 TEST(ReferenceLimiter, ResumedFromItsStateContinuesIdentically) {

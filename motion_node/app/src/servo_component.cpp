@@ -162,9 +162,14 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
         loop_->enabledAt() ? toSeconds(loop_->enabledAt() - loop_->startupBegan()) * 1e3 : 0.0,
         c.missed_tpdos, c.late_tpdos, c.overruns, period.p50 * 1e-3, period.p99 * 1e-3,
         period.max * 1e-3, wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3);
-    if (loop_->stopReport().reason != servo::StopReason::none &&
-        loop_->stopReport().reason != servo::StopReason::requested) {
-      out << loop_->describeStop() << "\n";
+    const servo::StopReason reason = loop_->stopReason();
+    if (reason != servo::StopReason::none && reason != servo::StopReason::requested) {
+      // The full report only once the servo thread is done writing it.
+      out << (thread_.joinable()
+                  ? fmt::format("servo {}: {} (details at exit)", servo::toString(loop_->state()),
+                                servo::toString(reason))
+                  : loop_->describeStop())
+          << "\n";
     }
     if (feedback_log_) {
       out << fmt::format("servo: feedback log {} rows to {} ({} dropped, {} write errors)\n",
@@ -180,14 +185,14 @@ class ServoComponent final : public ServoComponentApi, private servo::CycleObser
       const auto& c = loop_->stats().counters;
       const auto period = loop_->stats().period.summary();
       const auto wake = loop_->stats().wake_latency.summary();
-      const auto& stop = loop_->stopReport();
+      const servo::StopReason stop_reason = loop_->stopReason();
       out << fmt::format(
           R"(, "state": "{}", "cycles": {}, "missed_tpdos": {}, "late_tpdos": {}, "overruns": {}, )"
           R"("stop_reason": "{}", "period_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
           R"("wake_latency_us": {{"p50": {:.3f}, "p99": {:.3f}, "max": {:.3f}}}, )"
           R"("feedback_rows": {}, "feedback_dropped": {})",
           servo::toString(loop_->state()), c.cycles, c.missed_tpdos, c.late_tpdos, c.overruns,
-          servo::toString(stop.reason), period.p50 * 1e-3, period.p99 * 1e-3, period.max * 1e-3,
+          servo::toString(stop_reason), period.p50 * 1e-3, period.p99 * 1e-3, period.max * 1e-3,
           wake.p50 * 1e-3, wake.p99 * 1e-3, wake.max * 1e-3,
           feedback_log_ ? feedback_log_->rows() : 0,
           feedback_ring_ ? feedback_ring_->dropped() : 0);

@@ -3,14 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 namespace tt::servo {
 
 SampleRing::Summary SampleRing::summary() const {
   Summary s;
-  s.count = count_;
-  if (count_ == 0) return s;
-  std::vector<Nanos> v(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(count_));
+  s.count = size();
+  if (s.count == 0) return s;
+  std::vector<Nanos> v(s.count);
+  for (std::size_t i = 0; i < s.count; ++i) v[i] = samples_[i].load(std::memory_order_relaxed);
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
     return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];

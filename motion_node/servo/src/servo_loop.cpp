@@ -426,6 +426,7 @@ void ServoLoop::triggerStop(StopReason reason, int joint, StopMode mode) noexcep
   if (joint >= 0 && report_.statusword == 0) {
     report_.statusword = drives_[static_cast<std::size_t>(joint)].statusword;
   }
+  stop_reason_.store(reason, std::memory_order_relaxed);
   const ServoState s = state();
   if (s == ServoState::running || s == ServoState::enabling) {
     state_.store(ServoState::stopping, std::memory_order_release);

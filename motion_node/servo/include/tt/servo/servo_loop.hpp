@@ -136,9 +136,16 @@ class ServoLoop {
   void requestStop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
 
   [[nodiscard]] ServoState state() const noexcept { return state_.load(std::memory_order_acquire); }
+  /// The servo thread's (or, once run() returned, anyone's): other threads
+  /// use stopReason() while the loop runs.
   [[nodiscard]] const StopReport& stopReport() const noexcept { return report_; }
+  /// From any thread: the first stop's cause (none while none).
+  [[nodiscard]] StopReason stopReason() const noexcept {
+    return stop_reason_.load(std::memory_order_relaxed);
+  }
   /// The report in words, naming joint, node and cause (allocates).
   [[nodiscard]] std::string describeStop() const;
+  /// From any thread (relaxed atomics, cycle_stats.hpp).
   [[nodiscard]] const CycleStats& stats() const noexcept { return stats_; }
   [[nodiscard]] const DriveView& drive(std::size_t i) const noexcept { return drives_[i]; }
   [[nodiscard]] std::size_t jointCount() const noexcept { return config_.joint_count; }
@@ -181,6 +188,7 @@ class ServoLoop {
   std::array<JointVector, 21> history_{};  // commanded positions, by cycle % size
   std::atomic<ServoState> state_{ServoState::idle};
   StopReport report_;
+  std::atomic<StopReason> stop_reason_{StopReason::none};
   std::atomic<bool> link_up_{true};
   std::atomic<bool> stop_requested_{false};
   bool stop_sent_pending_ = false;
