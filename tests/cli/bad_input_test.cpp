@@ -135,6 +135,8 @@ std::vector<BadInput> allCases() {
     c.push_back(
         {b, t, {"--config-dir", "{empty}", "--port", "0", "--duration", "0.1"}, "link.yaml"});
     c.push_back({b, t, {"--config-dir", TT_CONFIG_DIR, "--listen", "abc", "--port", "0"}, "abc"});
+    // "" is not "not given" (that would silently take link.yaml's address).
+    c.push_back({b, t, {"--config-dir", TT_CONFIG_DIR, "--listen", "", "--port", "0"}, "--listen"});
     c.push_back({b,
                  t,
                  {"--config-dir", TT_CONFIG_DIR, "--port", "0", "--duration", "0.1", "--stats-json",
@@ -275,6 +277,8 @@ std::vector<BadInput> allCases() {
     addNumeric(c, b, t, {"--generate-serve", "--config-dir", TT_CONFIG_DIR, "--port", "9"},
                "--wait", {}, {"abc", "1e999", "nan", "-1", "0", ""});
     addNumeric(c, b, t, gen, "--seed", {}, {"abc", "1e999", "-1", ""});
+    c.push_back(
+        {b, t, {"--generate-serve", "--config-dir", TT_CONFIG_DIR, "--host", ""}, "--host"});
     c.push_back({b, t, {"--log-level", "loud", "--generate-serve"}, "--log-level"});
     c.push_back({b, t, {}, "--generate-serve"});
     c.push_back({b, t, {"--seed", "3", "/dev/null"}, "--seed"});

@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
       ->needs(gen);
   app.add_option("--config-dir", config_dir, "folder with link.yaml and ball.yaml")
       ->capture_default_str();
-  app.add_option("--host", host, "motion_node address (overrides link.yaml)");
+  app.add_option("--host", host, "motion_node address (overrides link.yaml)")
+      ->check(tt::cli::nonEmpty());
   app.add_option("--port", port, "motion_node port (overrides link.yaml)")
       ->check(CLI::Range(1, 65535));
   app.add_option("--node-name", node_name, "name in the hello")->capture_default_str();

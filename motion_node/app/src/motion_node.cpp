@@ -17,6 +17,13 @@ MotionNode::MotionNode(MotionNodeSettings settings, const Clock& clock, std::ost
       out_(out),
       consumer_(settings_.link, clock),
       batch_(std::max<std::size_t>(settings_.link.mailbox_capacity, 1)) {
+  if (!settings_.stats_json_path.empty()) {
+    // Refuse an unwritable path now rather than after the whole run.
+    std::ofstream probe(settings_.stats_json_path);
+    if (!probe) {
+      throw std::runtime_error("cannot write the statistics to " + settings_.stats_json_path);
+    }
+  }
   if (!settings_.record_path.empty()) {
     recorder_ = std::make_unique<link::TrackRecorder>(settings_.record_path, "motion_node");
   }

@@ -13,7 +13,8 @@ std::optional<int> parseCommandLine(int argc, char** argv, CommandLine& out) {
   CLI::App app{"motion_node: receives ball observations from vision_node or tt_replay"};
   const CLI::Validator finite = tt::cli::finiteNumber();
   app.add_option("--config-dir", out.config_dir, "folder holding link.yaml")->capture_default_str();
-  app.add_option("--listen", out.listen_address, "listen address (overrides link.yaml)");
+  app.add_option("--listen", out.listen_address, "listen address (overrides link.yaml)")
+      ->check(tt::cli::nonEmpty());
   app.add_option("--port", out.port, "listen port (overrides link.yaml)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--record", out.record_path, "record every received observation to FILE");
