@@ -289,7 +289,7 @@ TEST(ServoOnVcan, StartupAndStreamingBetweenTwoProcessesUnderUserModeLinux) {
   long step = -1;
   JointVector q0{};
   std::array<bool, 7> reported{};
-  const ReferenceLimiter unlimited_state(config);
+  const ReferenceLimiter fresh_limiter(config);  // ServoLoop's limits, state unset
   for (; m + 1 < cycles.size() && step < 0; ++m) {
     for (std::size_t j = 0; j < 7; ++j) {
       if (!cycles[m].has_actual[j]) continue;
@@ -301,7 +301,7 @@ TEST(ServoOnVcan, StartupAndStreamingBetweenTwoProcessesUnderUserModeLinux) {
       continue;
     }
     source.begin(q0);
-    ReferenceLimiter at_rest = unlimited_state;
+    ReferenceLimiter at_rest = fresh_limiter;
     at_rest.reset(q0);
     step = firstMatch(at_rest, cycles[m + 1], 1 + config.lead_cycles, stepWindow(m + 1), 1);
   }
@@ -322,7 +322,7 @@ TEST(ServoOnVcan, StartupAndStreamingBetweenTwoProcessesUnderUserModeLinux) {
     for (std::size_t j = 0; j < 7; ++j) {
       velocity[j] = (previous[j] - before[j]) / toSeconds(config.period);
     }
-    ReferenceLimiter anchored = unlimited_state;
+    ReferenceLimiter anchored = fresh_limiter;
     anchored.reset(previous, velocity);
     const long next = firstMatch(anchored, cycles[s], step + 1, stepWindow(s), kAnchoredTolerance);
     if (next < 0) {

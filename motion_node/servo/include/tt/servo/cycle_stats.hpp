@@ -35,6 +35,7 @@ class RelaxedCounter {
   [[nodiscard]] std::uint64_t load() const noexcept {
     return value_.load(std::memory_order_relaxed);
   }
+  // Implicit, so readers keep writing `counters.cycles` as for a plain integer.
   operator std::uint64_t() const noexcept { return load(); }  // NOLINT(google-explicit-constructor)
 
  private:
