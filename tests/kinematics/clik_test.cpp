@@ -209,6 +209,19 @@ TEST(PoseIk, ReportsUnreachablePoses) {
   nan.translation().x() = std::nan("");
   EXPECT_EQ(solvePose(model, ClikSettings{}, PoseIkSettings{}, ws, nan, model.ready(), q),
             Result::InvalidRequest);
+  // A linear part that is no rotation (an angle-axis about a zero axis, a
+  // reflection): refused, not converged to some other orientation.
+  const Transform reachable = racketPose(model, model.ready());
+  Transform skewed = reachable;
+  skewed.linear() = Eigen::AngleAxisd(0.5, Vector3::Zero()).toRotationMatrix();
+  EXPECT_EQ(solvePose(model, ClikSettings{}, PoseIkSettings{}, ws, skewed, model.ready(), q),
+            Result::InvalidRequest);
+  Transform mirrored = reachable;
+  mirrored.linear().col(2) *= -1.0;
+  EXPECT_EQ(solvePose(model, ClikSettings{}, PoseIkSettings{}, ws, mirrored, model.ready(), q),
+            Result::InvalidRequest);
+  EXPECT_EQ(solvePose(model, ClikSettings{}, PoseIkSettings{}, ws, reachable, model.ready(), q),
+            Result::Ok);
 }
 
 // Singular postures: stretched elbow, aligned wrist axes (theta6 = 0 puts

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "tt/kinematics/clik.hpp"
+#include "tt/world/contact.hpp"
 #include "tt/world/racket_track.hpp"
 #include "tt/world/serve_plan.hpp"
 #include "tt/world/truth_file.hpp"
@@ -77,7 +78,13 @@ TEST_F(WorldSimCli, ServeThenScoreWritesSummaryOutcomesAndPlots) {
   int held = 0;
   for (const auto& s : serves) {
     JointVector q = arm.ready();
-    const tt::ball::Vec3 dir = s.at_stroke_plane.velocity.normalized();
+    // serves.csv keeps the crossing's time and position: its velocity comes
+    // from re-flying the launch with this ball's world physics.
+    tt::ball::BallState at_plane = s.launch;
+    ASSERT_TRUE(tt::world::advanceBall(tt::world::ballPhysics(config.physics, s.seed).model,
+                                       at_plane, s.at_stroke_plane.t));
+    ASSERT_LT((at_plane.position - s.at_stroke_plane.position).norm(), 1e-6);
+    const tt::ball::Vec3 dir = at_plane.velocity.normalized();
     tt::kinematics::ClikWorkspace ws;
     for (int turn = 0; turn < 12; ++turn) {
       Eigen::Isometry3d target = Eigen::Isometry3d::Identity();

@@ -184,6 +184,12 @@ Result solvePose(const ArmModel& model, const ClikSettings& clik, const PoseIkSe
   if (!target.matrix().allFinite() || !seed.allFinite()) {
     return Result::InvalidRequest;
   }
+  // A target whose linear part is not a rotation has no pose to converge to
+  // (a zero axis once gave a 40 degree "Ok").
+  const Eigen::Matrix3d& r = target.linear();
+  if (!(r.transpose() * r).isIdentity(1e-9) || r.determinant() < 0.0) {
+    return Result::InvalidRequest;
+  }
   q = seed.cwiseMax(model.limits().lower).cwiseMin(model.limits().upper);
   const Vector3 shoulder = model.shoulderInWorld().translation();
   if ((target.translation() - shoulder).norm() > model.reach()) {

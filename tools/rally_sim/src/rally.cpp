@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -241,9 +242,19 @@ std::string describe(const ServeRun& r) {
     what = fmt::format("not played ({})", pipeline::toString(r.skip));
     if (r.skip == pipeline::SkipReason::limits || r.skip == pipeline::SkipReason::collision) {
       const auto& p = r.last_posture;
-      what += fmt::format(": {} (pattern {}, {:.2f} of the limits, joint {})",
-                          kinematics::toString(p.limit), strike::toString(r.last_pattern), p.score,
-                          p.worst_joint + 1);
+      if (p.limit == kinematics::PostureLimit::collision) {
+        static constexpr const char* kPhase[] = {"contact", "backswing", "follow-through"};
+        const int phase = std::clamp(p.collision_phase, 0, 2);
+        what += fmt::format(": {} (pattern {}: the {} within the margin of the {} at the {} posture, clearance {:.0f} mm)",
+                            kinematics::toString(p.limit), strike::toString(r.last_pattern),
+                            kinematics::armPartName(p.collision.part),
+                            kinematics::obstacleName(p.collision.obstacle), kPhase[phase],
+                            p.collision.clearance * 1e3);
+      } else {
+        what += fmt::format(": {} (pattern {}, {:.2f} of the limits, joint {})",
+                            kinematics::toString(p.limit), strike::toString(r.last_pattern),
+                            p.score, p.worst_joint + 1);
+      }
     }
   } else if (!o.hit()) {
     what = fmt::format("missed (closest {:.1f} mm)", o.contact.closest_approach * 1e3);

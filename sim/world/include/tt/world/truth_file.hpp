@@ -31,6 +31,9 @@ struct TruthSample {
 };
 
 void writeServes(const std::string& path, const std::vector<PlannedServe>& serves);
+/// The stroke-plane crossing read back holds its time and position only (the
+/// file has no columns for its velocity and spin, which are zero): re-fly the
+/// launch state with the world's physics where they are needed.
 std::vector<PlannedServe> readServes(const std::string& path);
 
 /// Samples every serve's true flight, each with its own physics
