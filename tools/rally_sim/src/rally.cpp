@@ -245,11 +245,13 @@ std::string describe(const ServeRun& r) {
       if (p.limit == kinematics::PostureLimit::collision) {
         static constexpr const char* kPhase[] = {"contact", "backswing", "follow-through"};
         const int phase = std::clamp(p.collision_phase, 0, 2);
-        what += fmt::format(": {} (pattern {}: the {} within the margin of the {} at the {} posture, clearance {:.0f} mm)",
-                            kinematics::toString(p.limit), strike::toString(r.last_pattern),
-                            kinematics::armPartName(p.collision.part),
-                            kinematics::obstacleName(p.collision.obstacle), kPhase[phase],
-                            p.collision.clearance * 1e3);
+        what += fmt::format(
+            ": {} (pattern {}: the {} within the margin of the {} at the {} posture, clearance "
+            "{:.0f} mm)",
+            kinematics::toString(p.limit), strike::toString(r.last_pattern),
+            kinematics::armPartName(p.collision.part),
+            kinematics::obstacleName(p.collision.obstacle), kPhase[phase],
+            p.collision.clearance * 1e3);
       } else {
         what += fmt::format(": {} (pattern {}, {:.2f} of the limits, joint {})",
                             kinematics::toString(p.limit), strike::toString(r.last_pattern),
