@@ -50,16 +50,23 @@ pipeline:
   # the torso over every 3 ms sample of a stroke (m).
   collision_margin_m: 0.02
   # The postures the arm waits in between balls; a stroke returns to the one
-  # nearest its contact posture. The first is robot.yaml's ready (forehand).
+  # nearest its contact posture (with one, always to it). At start-up the arm
+  # moves from robot.yaml's ready to the first.
+  # One home posture in front of the body: racket at (1.25, -0.20, 0.40) m,
+  # face toward the opponent, 16 % of each joint range from its stops. Found
+  # by `tt_rally_sim --ready-search --serves 100 --seed 7` (139 candidate
+  # postures, each alone, ranked by the balls a perfectly predicted stroke
+  # can play from rest there: 44 of 100; robot.yaml's forehand ready 22,
+  # the session-5 backhand posture 41). Closed loop on other balls
+  # (`tt_rally_sim --serves 100 --seed 20261213`): 57 of 99 reachable
+  # returned, where the forehand ready (with the backhand as second) returned
+  # 33 and the backhand as first 52. Two postures, forehand [1.034, -0.2248,
+  # 1.108, 1.329, 0.9405, 1.123, 0.5444] and backhand [-1.4772, 0.4554,
+  # 0.4903, 1.4221, -0.7472, -0.8342, -0.5975], leave the arm on the side of
+  # its last stroke, where the next ball is often out of reach in time.
   ready_postures:
-    - name: forehand
-      joints: [1.034, -0.2248, 1.108, 1.329, 0.9405, 1.123, 0.5444]
-    # Racket at (1.30, -0.15, 0.25) m, in front of the body's left half, face
-    # toward the opponent: the collision-free posture with the largest
-    # distance to the joint limits there (11 % of each range) found over the
-    # analytic IK's rolls, faces and arm angles.
-    - name: backhand
-      joints: [-1.4772, 0.4554, 0.4903, 1.4221, -0.7472, -0.8342, -0.5975]
+    - name: home
+      joints: [-0.9918, 0.1909, 0.3680, 2.0343, 1.0558, 0.9257, 1.3079]
   # With a value > 0 the side is picked once a prediction of the hitting
   # point is this sharp (1-sigma, m), and the arm moves to the ready posture
   # nearest to it before the stroke is planned. Off (0): measured on 100 real

@@ -10,10 +10,13 @@
 #include <string>
 
 #include "tt/ball/trajectory.hpp"
+#include "tt/kinematics/collision.hpp"
+#include "tt/kinematics/forward_kinematics.hpp"
 #include "tt/pipeline/strike_candidates.hpp"
 #include "tt/pipeline/stroke_builder.hpp"
 #include "tt/rally/feasibility_map.hpp"
 #include "tt/rally/rally.hpp"
+#include "tt/world/ball_states.hpp"
 
 namespace tt::rally {
 namespace {
@@ -93,28 +96,30 @@ TEST(PipelineClosedLoop, AStrokeBeyondTheLimitsLeavesTheArmAtReady) {
   EXPECT_EQ(run.counters.struck, 0U);
   EXPECT_EQ(run.counters.limits, 1U);
   EXPECT_FALSE(run.outcome.hit());
+  // The arm waits where the rally put it before the launch: the first ready posture.
+  const auto& ready = sim.pipelineConfig().ready_postures[0];
   for (const auto& j : run.joints)
-    for (int k = 0; k < 7; ++k) ASSERT_NEAR(j.q[k], sim.arm().ready()[k], 2e-3);
+    for (int k = 0; k < 7; ++k) ASSERT_NEAR(j.q[k], ready[k], 2e-3);
 }
 
 TEST(PipelineClosedLoop, FeasibilityMapCoversTheForehandRegionAndTheBackhandSide) {
-  // Issue 11 made the far side playable on purpose: y = -0.20 m, left of the
+  // Issue 11 made the far side playable on purpose: y = -0.30 m, left of the
   // shoulder, is a backhand (the face may flip, the arm angle and roll are
-  // free, a backhand ready posture), no longer a hole in the map. The map of
+  // free, the home ready posture in front of the body), no longer a hole in the map. The map of
   // the pipeline's own stages (rally/feasibility_map.hpp) on the row z = 0.35 m.
   const RallySim sim(settings());
   FeasibilityMapSettings fs;
-  fs.y_min = -0.20;
+  fs.y_min = -0.30;
   fs.y_max = 0.55;
   fs.z_min = 0.35;
   fs.z_max = 0.35;
   fs.incoming_velocity = meanIncomingVelocity(sim, 4);
   const FeasibilityMap map = computeFeasibilityMap(sim, fs);
   ASSERT_EQ(map.rows, 1);
-  ASSERT_EQ(map.cols, 16);
+  ASSERT_EQ(map.cols, 18);
   const FeasibilityCell& backhand = map.cells.front();
   const FeasibilityCell& forehand = map.cells.back();
-  EXPECT_NEAR(backhand.y, -0.20, 1e-9);
+  EXPECT_NEAR(backhand.y, -0.30, 1e-9);
   EXPECT_NEAR(forehand.y, 0.55, 1e-9);  // where world.yaml's launcher serves go
   const std::string text = formatFeasibilityMap(map);
   EXPECT_TRUE(forehand.reachable) << text;
@@ -122,6 +127,49 @@ TEST(PipelineClosedLoop, FeasibilityMapCoversTheForehandRegionAndTheBackhandSide
   EXPECT_TRUE(backhand.reachable) << text;
   EXPECT_NE(backhand.feasible, 0U) << text;
   EXPECT_NE(text.find("coverage: "), std::string::npos) << text;
+}
+
+TEST(PipelineClosedLoop, ReadySearchRanksCollisionFreePosturesAtTheirRacketPositions) {
+  // Two racket positions: the shipped home's, and one beyond the reach (no
+  // candidate). Four balls of world.yaml's source (the launcher without the
+  // shared data).
+  const RallySim sim(settings());
+  ReadySearchSettings rs;
+  const double home_y = -0.35 + 0.15;  // the grid value of tt_rally_sim --ready-search
+  rs.racket_positions = {ball::Vec3(1.25, home_y, 0.40), ball::Vec3(0.3, -1.2, 1.6)};
+  const auto balls = world::planIncoming(sim.world(), 4).serves;
+  ASSERT_EQ(balls.size(), 4U);
+  int reported = 0;
+  const auto ranked = searchReadyPostures(sim, balls, rs, [&](int done, int total) {
+    reported = done;
+    EXPECT_LE(done, total);
+  });
+  ASSERT_FALSE(ranked.empty());
+  EXPECT_EQ(reported, static_cast<int>(ranked.size()));
+  EXPECT_LE(ranked.size(), 4U);  // at most one per IK branch of the one reachable position
+  const kinematics::ArmModel& arm = sim.arm();
+  kinematics::KinematicsData fk;
+  for (std::size_t k = 0; k < ranked.size(); ++k) {
+    const ReadyCandidate& c = ranked[k];
+    EXPECT_LT((c.racket - rs.racket_positions[0]).norm(), 1e-12);
+    EXPECT_TRUE(arm.withinLimits(c.joints, 1e-9));
+    kinematics::forwardKinematics(arm, c.joints, fk);
+    EXPECT_LT((fk.racket.translation() - c.racket).norm(), 1e-9);
+    EXPECT_FALSE(
+        kinematics::checkCollision(arm, fk, sim.pipelineConfig().collision_margin_m).collides);
+    EXPECT_GE(c.feasible, 0);
+    EXPECT_LE(c.feasible, 4);
+    if (k > 0) {
+      EXPECT_GE(ranked[k - 1].feasible, c.feasible);
+    }
+  }
+  // The shipped home posture is this search's choice there (4 decimals in pipeline.yaml).
+  const auto& home = sim.pipelineConfig().ready_postures[0];
+  const bool found = std::any_of(ranked.begin(), ranked.end(), [&](const ReadyCandidate& c) {
+    return (c.joints - home).cwiseAbs().maxCoeff() < 1e-4;
+  });
+  EXPECT_TRUE(found) << formatReadySearch(ranked, 4, 4);
+  EXPECT_NE(formatReadySearch(ranked, 4, 4).find("ready posture candidates: "), std::string::npos);
 }
 
 }  // namespace

@@ -137,6 +137,7 @@ TEST(Pipeline, StrokeBeyondTheJointLimitsIsRefusedAndTheArmStaysAtReady) {
   c.approach_time_s = 0.15;
   c.backswing_time_s = 0.0;
   c.min_stroke_time_s = 0.1;
+  c.ready_count = 0;  // wait at robot.yaml's ready: no start-up move to the shipped home
   Harness h(c);
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);
   const auto trace = h.run(serve, 11);
@@ -250,6 +251,7 @@ TEST(Pipeline, ReplansOnNewObservationsUntilTheCommitTime) {
 TEST(Pipeline, UnreachableBallLeavesTheArmAtReadyAndSaysWhy) {
   PipelineConfig c = defaults();
   c.reach_fraction = 0.1;  // nothing on the stroke plane is inside 10 % of the reach
+  c.ready_count = 0;       // wait at robot.yaml's ready: no start-up move to the shipped home
   Harness h(c);
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);
   const auto trace = h.run(serve, 11);

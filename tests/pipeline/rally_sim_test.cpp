@@ -21,9 +21,9 @@ namespace {
 // docs/benchmarks/rally_sim.md, "The test's configuration" (measured with
 // `tt_rally_sim --serves 30 --same-physics`).
 constexpr int kDocumentedReachable = 28;
-constexpr int kDocumentedReturned = 10;
-constexpr double kDocumentedLandingMedianM = 0.0762;
-constexpr double kDocumentedInterceptMedianM = 0.0038;
+constexpr int kDocumentedReturned = 18;
+constexpr double kDocumentedLandingMedianM = 0.0605;
+constexpr double kDocumentedInterceptMedianM = 0.0082;
 constexpr int kDocumentedCollisions = 0;
 
 // The balls' file of config/world.yaml (../shared/data, absent on some machines).

@@ -30,6 +30,12 @@ using kinematics::JointVector;
 using testing::arm;
 using testing::configPath;
 
+// The session-5 backhand ready posture (racket at (1.30, -0.15, 0.25) m, in
+// front of the body's left half): with robot.yaml's forehand ready, the
+// two-posture set these tests exercise (the shipped file has one home posture).
+const JointVector kBackhandReady =
+    (JointVector() << -1.4772, 0.4554, 0.4903, 1.4221, -0.7472, -0.8342, -0.5975).finished();
+
 estimation::PathPoint point(double x, double y, double z, double t, double sigma,
                             bool after_bounce = true) {
   estimation::PathPoint p;
@@ -312,7 +318,8 @@ TEST(StrokeBuilder, RequestCarriesTheStrokeStateTheStartAndTheNearestReady) {
                                     good.ball.t - 0.8, 1.0))
       << static_cast<int>(search.last().failure);
   const StrokeEvaluation& e = search.last();
-  ASSERT_EQ(s.config.ready_count, 2);  // the shipped forehand and backhand
+  s.config.ready_count = 2;  // a forehand and a backhand posture
+  s.config.ready_postures = {arm().ready(), kBackhandReady};
   JointVector start = arm().ready();
   start(0) += 0.01;
   JointVector start_velocity = JointVector::Constant(0.2);
@@ -450,8 +457,8 @@ TEST(PipelineConfig, EveryNewKeyIsRefusedWithFileKeyAndValue) {
   const PipelineConfig shipped = loadPipelineConfig(configPath("pipeline.yaml"));
   EXPECT_EQ(shipped.hitting, PipelineConfig::Hitting::window);
   EXPECT_EQ(shipped.choice, PipelineConfig::Choice::strategy);
-  EXPECT_EQ(shipped.ready_count, 2);
-  EXPECT_EQ(shipped.ready_postures[0], arm().ready());  // the first is robot.yaml's ready
+  EXPECT_EQ(shipped.ready_count, 1);  // the home posture of tt_rally_sim --ready-search
+  EXPECT_TRUE(arm().withinLimits(shipped.ready_postures[0]));
   EXPECT_NE(shipped.strategy_path.find("strategy.yaml"), std::string::npos);
   (void)strike::loadStrategy(shipped.strategy_path);  // resolved against config/
 
@@ -592,11 +599,14 @@ void expectContinuous(const std::vector<JointVector>& refs) {
           << "joint " << i + 1 << " at reference " << k;
 }
 
-/// The shipped config with the early side choice on: the shipped file leaves
-/// it off (0, measured on real balls); these tests are about that choice,
+/// The shipped config with a forehand and a backhand ready posture and the
+/// early side choice on: the shipped file has one home posture and leaves the
+/// choice off (0, measured on real balls); these tests are about that choice,
 /// with the value it was designed with.
 PipelineConfig sideChoiceConfig() {
   PipelineConfig config = loadPipelineConfig(configPath("pipeline.yaml"));
+  config.ready_count = 2;
+  config.ready_postures = {arm().ready(), kBackhandReady};
   config.side_choice_sigma_m = 0.15;
   return config;
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -305,57 +306,192 @@ void writeFeasibilityPng(const FeasibilityMap& map, const std::string& png_path)
   }
 }
 
+namespace {
+
+// The path of each ball through the hitting window, seen perfectly, and the
+// hitting candidates left after `reaction_s` from its launch.
+pipeline::StrikeCandidates oracleCandidates(const RallySim& sim, const world::PlannedServe& ball,
+                                            double reaction_s) {
+  const pipeline::PipelineConfig& pc = sim.pipelineConfig();
+  const estimation::PredictedPath path =
+      estimation::predictPath(sim.world().ball.model, ball.launch, estimation::Mat9::Zero(),
+                              pipeline::pathRequest(pc, sim.world().serve.stroke_plane_x, 3.0, 0));
+  pipeline::StrikeCandidates cands;
+  pipeline::collectCandidates(pc, sim.arm(), path, ball.launch.t + reaction_s, pc.min_stroke_time_s,
+                              cands);
+  return cands;
+}
+
+struct OracleBall {
+  int rank = -1;
+  std::string why;
+  std::string detail;  ///< where and how, when feasible
+};
+
+// The best option of one ball from rest at any of `rests` (stops at the first feasible one).
+OracleBall bestOption(StrokeTrial& trial, const RallySim& sim, const world::PlannedServe& ball,
+                      const pipeline::StrikeCandidates& cands,
+                      const std::vector<kinematics::JointVector>& rests, double reaction_s) {
+  const pipeline::PipelineConfig& pc = sim.pipelineConfig();
+  OracleBall best;
+  if (cands.count == 0) {
+    best.why = fmt::format("no candidate (low {} reach {} soon {} before {})", cands.too_low,
+                           cands.out_of_reach, cands.too_soon, cands.before_bounce);
+    return best;
+  }
+  const double ready_t = ball.launch.t + reaction_s;
+  for (int k = 0; k < cands.count && best.rank < 100; ++k) {
+    const pipeline::StrikeCandidate& c = cands.items[static_cast<std::size_t>(k)];
+    for (std::size_t r = 0; r < rests.size() && best.rank < 100; ++r) {
+      for (const strike::StrokePattern pattern : strike::kAllPatterns) {
+        const double lead = std::min(pc.approach_time_s, c.ball.t - ready_t);
+        const StrokeTrial::Outcome o = trial.run(c, pattern, rests[r], lead);
+        if (o.rank > best.rank) {
+          best.rank = o.rank;
+          best.why = o.why;
+          best.detail = o.feasible ? fmt::format(" (x {:.2f} m, {}, ready posture {}, {:.3f} s)",
+                                                 c.plane_x, strike::toString(pattern), r + 1, lead)
+                                   : std::string();
+        }
+        if (o.feasible) break;
+      }
+    }
+  }
+  return best;
+}
+
+// The pipeline's ready postures (robot.yaml's ready without any).
+std::vector<kinematics::JointVector> readyPostures(const RallySim& sim) {
+  const pipeline::PipelineConfig& pc = sim.pipelineConfig();
+  std::vector<kinematics::JointVector> rests;
+  rests.reserve(static_cast<std::size_t>(pc.ready_count) + 1);
+  for (int r = 0; r < pc.ready_count; ++r) {
+    rests.push_back(pc.ready_postures[static_cast<std::size_t>(r)]);
+  }
+  if (rests.empty()) rests.push_back(sim.arm().ready());
+  return rests;
+}
+
+}  // namespace
+
 std::string oracleReport(const RallySim& sim, const std::vector<world::PlannedServe>& balls,
                          double reaction_s) {
-  const pipeline::PipelineConfig& pc = sim.pipelineConfig();
-  const kinematics::ArmModel& arm = sim.arm();
   StrokeTrial trial(sim);
+  const std::vector<kinematics::JointVector> rests = readyPostures(sim);
   std::map<std::string, int> tally;
   std::string out;
   for (const world::PlannedServe& ball : balls) {
-    const estimation::PredictedPath path = estimation::predictPath(
-        sim.world().ball.model, ball.launch, estimation::Mat9::Zero(),
-        pipeline::pathRequest(pc, sim.world().serve.stroke_plane_x, 3.0, 0));
-    pipeline::StrikeCandidates cands;
-    const double ready_t = ball.launch.t + reaction_s;
-    pipeline::collectCandidates(pc, arm, path, ready_t, pc.min_stroke_time_s, cands);
-    std::string best =
-        cands.count == 0
-            ? fmt::format("no candidate (low {} reach {} soon {} before {})", cands.too_low,
-                          cands.out_of_reach, cands.too_soon, cands.before_bounce)
-            : "";
-    int best_rank = -1;
-    std::string best_detail;
-    for (int k = 0; k < cands.count && best_rank < 100; ++k) {
-      const pipeline::StrikeCandidate& c = cands.items[static_cast<std::size_t>(k)];
-      for (int r = 0; r < std::max(1, pc.ready_count) && best_rank < 100; ++r) {
-        const kinematics::JointVector rest =
-            pc.ready_count > 0 ? pc.ready_postures[static_cast<std::size_t>(r)] : arm.ready();
-        for (const strike::StrokePattern pattern : strike::kAllPatterns) {
-          const double lead = std::min(pc.approach_time_s, c.ball.t - ready_t);
-          const StrokeTrial::Outcome o = trial.run(c, pattern, rest, lead);
-          const std::string& what = o.why;
-          const int rank = o.rank;
-          const std::string detail =
-              o.feasible ? fmt::format(" (x {:.2f} m, {}, ready posture {}, {:.3f} s)", c.plane_x,
-                                       strike::toString(pattern), r + 1, lead)
-                         : std::string();
-          if (rank > best_rank) {
-            best_rank = rank;
-            best = what;
-            best_detail = detail;
+    const pipeline::StrikeCandidates cands = oracleCandidates(sim, ball, reaction_s);
+    const OracleBall best = bestOption(trial, sim, ball, cands, rests, reaction_s);
+    ++tally[best.why];
+    out += fmt::format("ball {:3d}: stroke point ({:.2f}, {:.2f}, {:.2f}) candidates {}: {}{}\n",
+                       ball.index, ball.at_stroke_plane.position.x(),
+                       ball.at_stroke_plane.position.y(), ball.at_stroke_plane.position.z(),
+                       cands.count, best.why, best.detail);
+  }
+  out += "best outcome per ball:\n";
+  for (const auto& [what, n] : tally) out += fmt::format("  {:4d}  {}\n", n, what);
+  return out;
+}
+
+std::vector<ReadyCandidate> searchReadyPostures(const RallySim& sim,
+                                                const std::vector<world::PlannedServe>& balls,
+                                                const ReadySearchSettings& settings,
+                                                const std::function<void(int, int)>& progress) {
+  const kinematics::ArmModel& arm = sim.arm();
+  const kinematics::JointLimits& lim = arm.limits();
+  const double margin = sim.pipelineConfig().collision_margin_m;
+  // Candidate postures: per racket position and IK branch, the collision-free
+  // one (face toward the opponent within 35 degrees, any roll and arm angle)
+  // farthest from the joint limits.
+  std::vector<ReadyCandidate> candidates;
+  kinematics::ArmAngleSolution ik;
+  kinematics::KinematicsData fk;
+  for (const Vector3& p : settings.racket_positions) {
+    std::array<ReadyCandidate, kinematics::kArmAngleBranches> per_branch{};
+    for (auto& c : per_branch) c.limit_distance = -1.0;
+    for (const double tilt : {0.0, 0.61}) {
+      const int around = tilt == 0.0 ? 1 : 6;
+      for (int a = 0; a < around; ++a) {
+        const double phi = 2.0 * M_PI * a / around;
+        const Vector3 n(-std::cos(tilt), std::sin(tilt) * std::cos(phi),
+                        std::sin(tilt) * std::sin(phi));
+        for (int roll = 0; roll < 12; ++roll) {
+          kinematics::Transform pose = kinematics::Transform::Identity();
+          pose.linear() =
+              faceAlong(n) *
+              Eigen::AngleAxisd(2.0 * M_PI * roll / 12, Vector3::UnitZ()).toRotationMatrix();
+          pose.translation() = p;
+          if (kinematics::solveArmAngleIk(arm, pose, ik) != kinematics::Result::Ok) continue;
+          for (int b = 0; b < kinematics::kArmAngleBranches; ++b) {
+            const auto& branch = ik.branches[static_cast<std::size_t>(b)];
+            for (int k = 0; k < branch.interval_count; ++k) {
+              const auto& iv = branch.intervals[static_cast<std::size_t>(k)];
+              for (int s = 0; s < 8; ++s) {
+                kinematics::JointVector q;
+                kinematics::armAngleJoints(arm, ik, b,
+                                           iv.lower + (iv.upper - iv.lower) * (s + 0.5) / 8, q);
+                if (!arm.withinLimits(q, 1e-9)) continue;
+                double closest = 1.0;
+                for (int i = 0; i < kinematics::kJointCount; ++i) {
+                  closest = std::min(closest, std::min(q(i) - lim.lower(i), lim.upper(i) - q(i)) /
+                                                  (lim.upper(i) - lim.lower(i)));
+                }
+                ReadyCandidate& best = per_branch[static_cast<std::size_t>(b)];
+                if (closest <= best.limit_distance) continue;
+                kinematics::forwardKinematics(arm, q, fk);
+                if (kinematics::checkCollision(arm, fk, margin).collides) continue;
+                best.racket = p;
+                best.joints = q;
+                best.limit_distance = closest;
+              }
+            }
           }
         }
       }
     }
-    ++tally[best];
-    out += fmt::format("ball {:3d}: stroke point ({:.2f}, {:.2f}, {:.2f}) candidates {}: {}{}\n",
-                       ball.index, ball.at_stroke_plane.position.x(),
-                       ball.at_stroke_plane.position.y(), ball.at_stroke_plane.position.z(),
-                       cands.count, best, best_detail);
+    for (const auto& c : per_branch) {
+      if (c.limit_distance >= 0.0) candidates.push_back(c);
+    }
   }
-  out += "best outcome per ball:\n";
-  for (const auto& [what, n] : tally) out += fmt::format("  {:4d}  {}\n", n, what);
+  // Each candidate as the only ready posture, over the same perfectly seen balls.
+  StrokeTrial trial(sim);
+  std::vector<pipeline::StrikeCandidates> cands;
+  cands.reserve(balls.size());
+  for (const auto& ball : balls) cands.push_back(oracleCandidates(sim, ball, settings.reaction_s));
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const std::vector<kinematics::JointVector> rest{candidates[k].joints};
+    for (std::size_t i = 0; i < balls.size(); ++i) {
+      if (bestOption(trial, sim, balls[i], cands[i], rest, settings.reaction_s).rank >= 100) {
+        ++candidates[k].feasible;
+      }
+    }
+    if (progress) progress(static_cast<int>(k) + 1, static_cast<int>(candidates.size()));
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const ReadyCandidate& a, const ReadyCandidate& b) {
+                     return a.feasible > b.feasible ||
+                            (a.feasible == b.feasible && a.limit_distance > b.limit_distance);
+                   });
+  return candidates;
+}
+
+std::string formatReadySearch(const std::vector<ReadyCandidate>& ranked, int balls, int shown) {
+  std::string out = fmt::format(
+      "ready posture candidates: {} (racket position, feasible balls of {} with a perfect "
+      "prediction from rest there, closest joint-limit distance as a share of the range)\n",
+      ranked.size(), balls);
+  out += "  rank  racket x     y     z   feasible  limit  joints (rad)\n";
+  for (int k = 0; k < std::min<int>(shown, static_cast<int>(ranked.size())); ++k) {
+    const ReadyCandidate& c = ranked[static_cast<std::size_t>(k)];
+    std::string joints;
+    for (int i = 0; i < kinematics::kJointCount; ++i) {
+      joints += fmt::format("{}{:.4f}", i == 0 ? "[" : ", ", c.joints(i));
+    }
+    out +=
+        fmt::format("  {:4d}  {:8.2f} {:5.2f} {:5.2f}  {:8d}  {:5.2f}  {}]\n", k + 1, c.racket.x(),
+                    c.racket.y(), c.racket.z(), c.feasible, c.limit_distance, joints);
+  }
   return out;
 }
 

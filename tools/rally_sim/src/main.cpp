@@ -81,6 +81,10 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 2.0))
       ->check(finite)
       ->capture_default_str();
+  bool ready_search = false;
+  app.add_flag("--ready-search", ready_search,
+               "rank candidate ready postures by the balls the oracle finds feasible from rest "
+               "at each alone (uses --oracle-reaction-s), then exit");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "log the pipeline's state transitions");
   CLI11_PARSE(app, argc, argv);
@@ -121,6 +125,25 @@ int run(int argc, char** argv) {
     const tt::world::IncomingPlan plan = tt::world::planIncoming(world, first + serves, options);
     if (!plan.stats.warning.empty()) {
       std::fprintf(stderr, "tt_rally_sim: warning: %s\n", plan.stats.warning.c_str());
+    }
+    if (ready_search) {
+      std::vector<tt::world::PlannedServe> balls(plan.serves.begin() + first, plan.serves.end());
+      tt::rally::ReadySearchSettings rs;
+      rs.reaction_s = reaction_s;
+      // In front of the shoulder (x 1.5, y 0.1, z 0.63 m) from the backhand
+      // side to the forehand side, low to high over the table.
+      for (const double x : {1.25, 1.35, 1.45}) {
+        for (double y = -0.35; y < 0.56; y += 0.15) {
+          for (const double z : {0.10, 0.25, 0.40}) rs.racket_positions.emplace_back(x, y, z);
+        }
+      }
+      const auto ranked = tt::rally::searchReadyPostures(sim, balls, rs, [](int done, int total) {
+        std::fprintf(stderr, "\rready search: candidate %d of %d", done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      });
+      std::printf("%s",
+                  tt::rally::formatReadySearch(ranked, static_cast<int>(balls.size()), 15).c_str());
+      return 0;
     }
     if (oracle) {
       std::vector<tt::world::PlannedServe> balls(plan.serves.begin() + first, plan.serves.end());

@@ -118,8 +118,13 @@ ServeRun RallySim::play(const world::PlannedServe& planned) const {
     return run;
   }
   for (int n = 0; n < 400 && rig.loop().state() == servo::ServoState::enabling; ++n) rig.cycle();
-  // Let the arm settle at ready before the launch.
-  for (int n = 0; n < 50; ++n) rig.cycle();
+  // Let the arm reach its first ready posture (the pipeline moves it there
+  // from robot.yaml's) and settle before the launch.
+  for (int n = 0, settled = 0; n < 2000 && settled < 50; ++n) {
+    rig.cycle();
+    pipe.poll(rig.clock().now());
+    settled = pipe.waitingAtReady() ? settled + 1 : 0;
+  }
 
   // World time t_w maps to motion time offset + t_w (the launch is 0.1 s ahead).
   const Nanos offset = rig.clock().now() + 100 * kNanosPerMilli - fromSeconds(serve.launch.t);

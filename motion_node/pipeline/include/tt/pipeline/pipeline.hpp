@@ -110,6 +110,12 @@ class Pipeline {
   void clearFault() noexcept;
 
   [[nodiscard]] State state() const noexcept { return state_; }
+  /// Idle with no motion under way: the arm waits at rest in its ready posture
+  /// (after the start-up move to the first configured one, once poll() made it).
+  [[nodiscard]] bool waitingAtReady() const noexcept {
+    return state_ == State::idle && !repositioning_ &&
+           (at_first_ready_ || config_.ready_count == 0);
+  }
   [[nodiscard]] SkipReason lastSkip() const noexcept { return last_skip_; }
   [[nodiscard]] const PipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const PipelineLatency& latency() const noexcept { return latency_; }

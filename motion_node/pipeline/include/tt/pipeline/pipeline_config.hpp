@@ -58,8 +58,8 @@ struct PipelineConfig {
   int evaluations_per_observation = 3;
   /// Racket and arm keep at least this from table, net and torso (m).
   double collision_margin_m = 0.02;
-  /// Ready postures the arm waits in (the first is robot.yaml's ready): the
-  /// plan returns to the one nearest the stroke posture.
+  /// Ready postures the arm waits in (at start-up it moves there from
+  /// robot.yaml's ready): the plan returns to the one nearest the stroke posture.
   std::array<kinematics::JointVector, 2> ready_postures{};
   /// With two ready postures: the side is picked (and the arm moved to the
   /// ready posture nearest the predicted hitting point) once a prediction of

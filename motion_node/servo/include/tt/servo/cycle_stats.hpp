@@ -47,8 +47,9 @@ class SampleRing {
  public:
   explicit SampleRing(std::size_t capacity = 0)
       : samples_(std::make_unique<std::atomic<Nanos>[]>(capacity)), capacity_(capacity) {}
-  SampleRing(SampleRing&&) noexcept = default;
-  SampleRing& operator=(SampleRing&&) noexcept = default;
+  // Not movable: its atomics are not (the defaulted moves were deleted anyway).
+  SampleRing(SampleRing&&) = delete;
+  SampleRing& operator=(SampleRing&&) = delete;
 
   /// Servo thread only.
   void add(Nanos v) noexcept {

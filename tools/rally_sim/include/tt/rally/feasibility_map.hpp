@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tt/ball/state.hpp"
+#include "tt/kinematics/arm_model.hpp"
 #include "tt/rally/rally.hpp"
 #include "tt/strike/stroke_patterns.hpp"
 
@@ -71,5 +72,31 @@ ball::Vec3 meanIncomingVelocity(const RallySim& sim, int count);
 /// Lines per ball and a tally of the best outcome per ball.
 std::string oracleReport(const RallySim& sim, const std::vector<world::PlannedServe>& balls,
                          double reaction_s);
+
+/// Where the arm should wait for a ball: candidate ready postures (per racket
+/// position of `racket_positions` and IK branch, the collision-free posture
+/// farthest from the joint limits with the face toward the opponent), each
+/// ranked by the balls the oracle above finds feasible from rest there alone.
+struct ReadySearchSettings {
+  std::vector<ball::Vec3> racket_positions;  ///< world (m)
+  double reaction_s = 0.25;                  ///< as the oracle's
+};
+
+struct ReadyCandidate {
+  ball::Vec3 racket = ball::Vec3::Zero();
+  kinematics::JointVector joints = kinematics::JointVector::Zero();
+  double limit_distance = 0.0;  ///< closest joint-limit distance, share of the range
+  int feasible = 0;             ///< balls with a feasible option from rest here
+};
+
+/// The candidates, most feasible balls first (ties: farther from the limits).
+/// `progress(done, total)` after each candidate.
+std::vector<ReadyCandidate> searchReadyPostures(const RallySim& sim,
+                                                const std::vector<world::PlannedServe>& balls,
+                                                const ReadySearchSettings& settings,
+                                                const std::function<void(int, int)>& progress = {});
+
+/// The `shown` best as a table, joints ready to paste into pipeline.yaml.
+std::string formatReadySearch(const std::vector<ReadyCandidate>& ranked, int balls, int shown);
 
 }  // namespace tt::rally
