@@ -18,8 +18,14 @@ flight:
 
 bounce:
   # linear: the paper's v+ = K v- + b. spin: restitution + Coulomb friction
-  # impulse model that also changes spin.
-  model: linear
+  # impulse model that also changes spin. The spin law predicts what a
+  # spinning ball does at the bounce, which the linear law cannot: on 100
+  # real rally balls flown with the world's physics (`tt_rally_sim --serves
+  # 100`, session 7) the landing error of the returns fell from 313 to
+  # 138 mm median with it (and 67 % returned against 59 %, with the wider
+  # max_prediction_sigma_m its less certain early predictions need,
+  # pipeline.yaml). Its restitution and friction below are learned online.
+  model: spin
   linear:
     # MPI's restitution 0.88 and tangential 0.68 (x), 0.72 (y) (DESIGN.md
     # section 5); b = 0. tools/fit_ball refits these to recorded flights.
@@ -102,3 +108,8 @@ estimator:
   # p90 from 38 to 30 mm (docs/benchmarks/ball.md); with the model exact it
   # learns what it already has.
   online_bounce_rate: 0.1
+  # Slow online estimation of the drag (0 off): each track's flight before a
+  # bounce measures k_D from the speed it loses, and k_D moves this fraction
+  # of the way there, within 30 % of drag_kd above. Over 100 real balls
+  # flown with the world's k_D 0.1212 it learns 0.1217 from 0.1414.
+  online_drag_rate: 0.2

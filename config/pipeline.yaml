@@ -94,8 +94,11 @@ pipeline:
   # are refused before IK ("not reachable").
   reach_fraction: 0.95
   # Largest 1-sigma of the predicted stroke point (m) worth planning on: an
-  # early plan starts the arm moving, and the re-plans correct it.
-  max_prediction_sigma_m: 0.1
+  # early plan starts the arm moving, and the re-plans correct it. With
+  # ball.yaml's spin bounce law the prediction before the bounce carries the
+  # spin's uncertainty: 0.1 returned 41 of 99 real balls, 0.2 63, 0.35 66,
+  # 0.6 67 (`tt_rally_sim --serves 100`, session 7).
+  max_prediction_sigma_m: 0.35
   # The joint stroke (motion_node/kinematics/joint_stroke.hpp): the
   # follow-through to rest after contact (s); the return to the ready posture
   # takes return_time_margin times its shortest duration, at least

@@ -26,6 +26,14 @@ tb::BallConfig defaults() {
   return tb::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
 }
 
+// The shipped config with the paper's linear bounce law (ball.yaml ships the
+// spin law): for the tests built on the linear law's k.
+tb::BallConfig linearDefaults() {
+  tb::BallConfig c = defaults();
+  c.model.bounce.kind = tb::BounceKind::kLinear;
+  return c;
+}
+
 // The true crossing of the stroke plane (after the robot-side bounce).
 tb::BallState trueStroke(const tb::BallModel& m, const tb::BallState& initial, double plane_x) {
   tb::BallState s = initial;
@@ -122,7 +130,7 @@ TEST(BallLinearization, SaltationAndContactHeightMatchFiniteDifferences) {
 }
 
 TEST(BallEstimator, StrokePointFromNoisyObservationsWithOutliersAndDrops) {
-  const tb::BallConfig c = defaults();
+  const tb::BallConfig c = linearDefaults();
   // The serve carries spin; the estimator's model assumes none: the truth is
   // simulated with a spin-free copy so the test measures estimation, not
   // model mismatch (the real-data test covers that).
@@ -302,7 +310,7 @@ TEST(BallEstimator, RestartAfterABounceTooWeakInTheModelKeepsTheBounce) {
   // The model's bounce happens on time but is far too weak: the old track
   // has counted it and rises slowly when the track restarts on the fast
   // rising ball. The bounce must be counted once.
-  const tb::BallConfig c = defaults();
+  const tb::BallConfig c = linearDefaults();
   tb::BallModel truth_model = c.model;
   truth_model.bounce.linear.k = Vec3(0.68, 0.72, -0.95);
   tb::BallModel est_model = c.model;
@@ -651,7 +659,7 @@ Learned followBalls(const tb::BallModel& truth, const tb::BallModel& model, doub
 }  // namespace
 
 TEST(BallEstimatorOnlineBounce, LearnsAHarderTableAcrossBalls) {
-  const tb::BallModel model = defaults().model;
+  const tb::BallModel model = linearDefaults().model;
   tb::BallModel truth = model;
   truth.bounce.linear.k = Vec3(0.74, 0.72, -0.94);
   const Learned on = followBalls(truth, model, 0.2, 25);
@@ -680,4 +688,87 @@ TEST(BallEstimatorOnlineBounce, LearnsTheSpinLawsRestitutionWithinItsLimit) {
   truth.bounce.spin.restitution = 0.7;
   const Learned far = followBalls(truth, model, 0.5, 25);
   EXPECT_NEAR(far.law.spin.restitution, model.bounce.spin.restitution - 0.15, 1e-9);
+}
+
+// Online drag estimation (estimator.online_drag_rate): the balls of a day
+// fly with less drag than the model's (the MPI fit's 0.1212 against 0.1414).
+namespace {
+
+te::LearnedBallModel followDrag(const tb::BallModel& truth, const tb::BallModel& model, double rate,
+                                int balls) {
+  const tb::BallConfig c = defaults();
+  tb::EstimatorSettings settings = c.estimator;
+  settings.online_bounce_rate = 0.0;
+  settings.online_drag_rate = rate;
+  settings.measurement_sigma_m = 0.001;
+  te::BallEstimator est(model, settings);
+  for (int k = 0; k < balls; ++k) {
+    const tb::BallState serve =
+        tb::generateServe(truth, c.serve, static_cast<std::uint64_t>(300 + k));
+    const auto traj = tb::sampleTrajectory(truth, serve, 125.0, 1.0);
+    est.reset();
+    for (const auto& o : tt::testing::observe(traj, {0.001}, static_cast<std::uint64_t>(k))) {
+      (void)est.update(o.obs);
+    }
+  }
+  return est.learned();
+}
+
+}  // namespace
+
+TEST(BallEstimatorOnlineDrag, LearnsTheDragOfTheDaysBallsWithinItsLimit) {
+  const tb::BallModel model = defaults().model;
+  tb::BallModel truth = model;
+  truth.flight.drag_kd = 0.1212;
+  const te::LearnedBallModel on = followDrag(truth, model, 0.2, 30);
+  EXPECT_GE(on.drags_learned, 25);
+  EXPECT_NEAR(on.drag_kd, 0.1212, 0.004);
+  // Off: the configured drag, bit for bit.
+  const te::LearnedBallModel off = followDrag(truth, model, 0.0, 5);
+  EXPECT_EQ(off.drags_learned, 0);
+  EXPECT_EQ(off.drag_kd, model.flight.drag_kd);
+  // The model exact: it stays near where it is.
+  const te::LearnedBallModel exact = followDrag(model, model, 0.2, 20);
+  EXPECT_NEAR(exact.drag_kd, model.flight.drag_kd, 0.004);
+  // Far off (half the drag): at most 30 % below the configured value.
+  truth.flight.drag_kd = 0.5 * model.flight.drag_kd;
+  const te::LearnedBallModel far = followDrag(truth, model, 0.5, 30);
+  EXPECT_NEAR(far.drag_kd, 0.7 * model.flight.drag_kd, 1e-12);
+}
+
+TEST(BallEstimatorOnlineDrag, AdoptCarriesWhatWasLearnedWithinTheSameBounds) {
+  const tb::BallConfig c = defaults();
+  tb::EstimatorSettings settings = c.estimator;
+  settings.online_bounce_rate = 0.1;
+  settings.online_drag_rate = 0.1;
+  te::LearnedBallModel learned;
+  learned.bounce = c.model.bounce;
+  learned.bounce.spin.restitution = c.model.bounce.spin.restitution + 0.05;
+  learned.bounces_learned = 7;
+  learned.drag_kd = 0.125;
+  learned.drags_learned = 9;
+  te::BallEstimator est(c.model, settings);
+  est.adopt(learned);
+  EXPECT_DOUBLE_EQ(est.model().flight.drag_kd, 0.125);
+  EXPECT_DOUBLE_EQ(est.model().bounce.spin.restitution, learned.bounce.spin.restitution);
+  EXPECT_EQ(est.learned().drags_learned, 9);
+  EXPECT_EQ(est.bouncesLearned(), 7);
+  // Out of bounds or not finite: clamped to the learning's own bounds, or kept.
+  learned.drag_kd = 1.0;
+  learned.bounce.spin.restitution = std::nan("");
+  te::BallEstimator clamped(c.model, settings);
+  clamped.adopt(learned);
+  EXPECT_DOUBLE_EQ(clamped.model().flight.drag_kd, 1.3 * c.model.flight.drag_kd);
+  EXPECT_DOUBLE_EQ(clamped.model().bounce.spin.restitution, c.model.bounce.spin.restitution);
+  // Nothing learned, or online estimation off: the configured model stays.
+  te::BallEstimator none(c.model, settings);
+  none.adopt(te::LearnedBallModel{});
+  EXPECT_EQ(none.model().flight.drag_kd, c.model.flight.drag_kd);
+  tb::EstimatorSettings off = c.estimator;
+  off.online_bounce_rate = 0.0;
+  off.online_drag_rate = 0.0;
+  te::BallEstimator offline(c.model, off);
+  learned.drag_kd = 0.125;
+  offline.adopt(learned);
+  EXPECT_EQ(offline.model().flight.drag_kd, c.model.flight.drag_kd);
 }

@@ -30,7 +30,8 @@ TEST(RealData, ModelFitResidualsAreSmall) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  const auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
   const auto flights = tf::loadMpiDataset(kDataDir);
   ASSERT_EQ(flights.size(), 88U);
   std::vector<const tf::Flight*> fit_set;
@@ -56,7 +57,8 @@ TEST(RealData, HeldOutPredictionMeetsTheGoals) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  const auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
   const auto flights = tf::loadMpiDataset(kDataDir);
   std::vector<const tf::Flight*> fit_set;
   std::vector<tf::EvalCase> cases;
@@ -112,7 +114,8 @@ TEST(RealData, ModelFromFileMatchesTheFitAndBeatsTheMpiFormulation) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  const auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
   const auto flights = tf::loadMpiDataset(kDataDir);
   std::vector<const tf::Flight*> fit_set;
   std::vector<const tf::Flight*> held_out;

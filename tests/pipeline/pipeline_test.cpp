@@ -155,6 +155,26 @@ TEST(Pipeline, StrokeBeyondTheJointLimitsIsRefusedAndTheArmStaysAtReady) {
     for (int i = 0; i < 7; ++i) ASSERT_EQ(q[static_cast<std::size_t>(i)], arm().ready()[i]);
 }
 
+TEST(Pipeline, ARefusedBallSeenPastTheWindowKeepsTheSearchsReason) {
+  // As above, but the cameras keep seeing the ball after the stroke plane,
+  // as the main job's do: the track ends when the path has passed, and the
+  // ball is still counted for the limits that refused it.
+  PipelineConfig c = defaults();
+  c.approach_time_s = 0.15;
+  c.backswing_time_s = 0.0;
+  c.min_stroke_time_s = 0.1;
+  c.ready_count = 0;
+  Harness h(c);
+  testing::Serve serve = testing::makeForehandServe(testing::models().ball, 3);
+  serve.truth = ball::sampleTrajectory(testing::models().ball.model, serve.initial, 125.0,
+                                       serve.at_plane.t - serve.initial.t + 0.4);
+  (void)h.run(serve, 11);
+  EXPECT_EQ(h.pipeline.counters().tracked, 1U);
+  EXPECT_EQ(h.pipeline.counters().limits, 1U);
+  EXPECT_EQ(h.pipeline.counters().no_stroke_point, 0U);
+  EXPECT_EQ(h.pipeline.counters().plans, 0U);
+}
+
 TEST(Pipeline, ServeGoesIdleTrackingStrikingRecoveringIdle) {
   Harness h(defaults());
   const auto serve = testing::makeForehandServe(testing::models().ball, 3);

@@ -22,8 +22,8 @@ namespace {
 // `tt_rally_sim --serves 30 --same-physics`).
 constexpr int kDocumentedReachable = 28;
 constexpr int kDocumentedReturned = 18;
-constexpr double kDocumentedLandingMedianM = 0.0605;
-constexpr double kDocumentedInterceptMedianM = 0.0082;
+constexpr double kDocumentedLandingMedianM = 0.1035;
+constexpr double kDocumentedInterceptMedianM = 0.0124;
 constexpr int kDocumentedCollisions = 0;
 
 // The balls' file of config/world.yaml (../shared/data, absent on some machines).
@@ -45,7 +45,13 @@ TEST(RallySimTest, ThirtyRealBallsMeetTheDocumentedFigures) {
   const world::IncomingPlan plan = world::planIncoming(sim.world(), kBalls, options);
   ASSERT_EQ(plan.serves.size(), static_cast<std::size_t>(kBalls));
   std::vector<world::ServeOutcome> outcomes;
-  for (const world::PlannedServe& serve : plan.serves) outcomes.push_back(sim.play(serve).outcome);
+  // As tt_rally_sim plays them: the estimator carries what it learns online.
+  estimation::LearnedBallModel learned;
+  for (const world::PlannedServe& serve : plan.serves) {
+    const ServeRun run = sim.play(serve, learned);
+    learned = run.learned;
+    outcomes.push_back(run.outcome);
+  }
   const world::RallySummary s = world::summarize(outcomes);
   std::printf("%s", world::formatSummary(s).c_str());
   // docs/benchmarks/rally_sim.md, "The test's configuration". The run is

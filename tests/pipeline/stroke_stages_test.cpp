@@ -530,14 +530,22 @@ constexpr Nanos kLead = 3 * kPeriod;
 /// The shipped pipeline (two ready postures, the strategy) driven like the
 /// servo does: one reference sample per 3 ms cycle.
 struct TwoSidedHarness {
-  explicit TwoSidedHarness(const PipelineConfig& c)
+  /// `linear_bounce`: the robot's model with the paper's linear bounce law
+  /// instead of ball.yaml's spin law.
+  explicit TwoSidedHarness(const PipelineConfig& c, bool linear_bounce = false)
       : config(c),
-        models(loadPipelineModels(TT_CONFIG_DIR, config)),
+        models(modelsFor(config, linear_bounce)),
         mailbox(static_cast<std::size_t>(config.trajectory_capacity)),
         source(mailbox, clock, arm().ready(), kLead),
         pipeline(config, models, arm(), mailbox, source, clock) {
     source.begin({});
     begin = clock.now();
+  }
+
+  static PipelineModels modelsFor(const PipelineConfig& c, bool linear_bounce) {
+    PipelineModels m = loadPipelineModels(TT_CONFIG_DIR, c);
+    if (linear_bounce) m.ball.model.bounce.kind = ball::BounceKind::kLinear;
+    return m;
   }
 
   /// One cycle: the servo's sample, the due observations, poll.
@@ -567,8 +575,9 @@ struct TwoSidedHarness {
 };
 
 /// A serve of world.yaml's launcher mirrored to the robot's backhand side.
-testing::Serve backhandServe(std::uint64_t seed) {
+testing::Serve backhandServe(std::uint64_t seed, bool linear_bounce = false) {
   ball::BallConfig c = testing::models().ball;
+  if (linear_bounce) c.model.bounce.kind = ball::BounceKind::kLinear;
   c.serve = testing::worldServes();
   c.serve.y = {-0.08, -0.02};
   c.serve.azimuth = {-0.10, -0.08};
@@ -608,6 +617,7 @@ PipelineConfig sideChoiceConfig() {
   config.ready_count = 2;
   config.ready_postures = {arm().ready(), kBackhandReady};
   config.side_choice_sigma_m = 0.15;
+  config.max_prediction_sigma_m = 0.1;  // plans only once sharper than the side choice
   return config;
 }
 
@@ -641,11 +651,14 @@ TEST(PipelineTwoReadyPostures, StrokeFromTheRepositionIsContinuous) {
   // The shipped postures and a playable backhand ball: the stroke is planned
   // while the arm still moves to the backhand side (the move takes ~1 s), from
   // the executed move's state.
+  // Ball and robot with the linear bounce law (the test's serve was chosen
+  // with it; ball.yaml's spin law predicts this ball sharply only after the
+  // bounce, too late for a stroke from the moving start).
   const PipelineConfig config = sideChoiceConfig();
-  const auto serve = backhandServe(1);
+  const auto serve = backhandServe(1, true);
   SCOPED_TRACE("ball at the plane " + std::to_string(serve.at_plane.position.y()) + ", " +
                std::to_string(serve.at_plane.position.z()));
-  TwoSidedHarness h(config);
+  TwoSidedHarness h(config, true);
   const auto refs = play(h, serve, 17);
   EXPECT_EQ(h.pipeline.counters().repositions, 1U);
   EXPECT_GE(h.pipeline.counters().plans, 1U);

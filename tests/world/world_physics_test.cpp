@@ -85,7 +85,8 @@ TEST(WorldPhysics, TheDefaultFileHasItsOwnPhysicsApartFromBallYaml) {
   // The robot's model is another one, and the table is the same.
   EXPECT_NE(p.model.flight.drag_kd, c.ball.model.flight.drag_kd);
   EXPECT_NE(p.model.flight.magnus_km, c.ball.model.flight.magnus_km);
-  EXPECT_EQ(c.ball.model.bounce.kind, tb::BounceKind::kLinear);
+  // Both use the spin bounce law (ball.yaml since session 7), with their own restitution.
+  EXPECT_NE(p.model.bounce.spin.restitution, c.ball.model.bounce.spin.restitution);
   EXPECT_DOUBLE_EQ(p.model.table.ball_radius, c.ball.model.table.ball_radius);
   EXPECT_DOUBLE_EQ(p.model.table.length, c.ball.model.table.length);
 }
@@ -217,7 +218,8 @@ TEST(WorldPhysics, SamePhysicsReproducesBallYamlsTrajectoriesBitForBit) {
 
 TEST(WorldPhysics, APerturbedBallDiffersFromTheModelByTheConfiguredAmount) {
   const tw::WorldConfig c = tw::loadWorldConfig(kWorldYaml);
-  const tw::WorldPhysics p = fixedOffsets(c);
+  tw::WorldPhysics p = fixedOffsets(c);
+  p.model.bounce.kind = tb::BounceKind::kLinear;  // the law these checks are about
   const tb::BallModel& nominal = p.model;
   const tw::BallPhysics b = tw::ballPhysics(p, 42);
   // The linear law: restitution is -k_z, friction takes from k_x, k_y.

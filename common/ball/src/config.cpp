@@ -99,6 +99,7 @@ BallConfig readBallConfig(const Reader& root) {
   e.stroke_plane_x = est.get<double>("stroke_plane_x", 0.0, m.table.halfLength() + 1.0);
   e.prediction_horizon_s = est.get<double>("prediction_horizon_s", 0.1, 10.0);
   e.online_bounce_rate = est.getOr<double>("online_bounce_rate", 0.0, 0.0, 1.0);
+  e.online_drag_rate = est.getOr<double>("online_drag_rate", 0.0, 0.0, 1.0);
   return c;
 }
 

@@ -26,7 +26,10 @@ std::string_view toString(UpdateResult r) noexcept {
 }
 
 BallEstimator::BallEstimator(const ball::BallModel& model, const ball::EstimatorSettings& settings)
-    : model_(model), settings_(settings), configured_bounce_(model.bounce) {}
+    : model_(model),
+      settings_(settings),
+      configured_bounce_(model.bounce),
+      configured_drag_(model.flight.drag_kd) {}
 
 void BallEstimator::reset() noexcept {
   estimate_ = BallEstimate{};
@@ -34,6 +37,7 @@ void BallEstimator::reset() noexcept {
   have_first_ = false;
   consecutive_rejections_ = 0;
   observations_after_bounce_ = -1;
+  drag_ = DragSegment{};
 }
 
 void BallEstimator::startFrom(const Observation& first, const Observation& second) noexcept {
@@ -67,6 +71,7 @@ void BallEstimator::startFrom(const Observation& first, const Observation& secon
   consecutive_rejections_ = 0;
   observations_before_bounce_ = 2;
   observations_after_bounce_ = -1;
+  drag_ = DragSegment{};
 }
 
 void BallEstimator::propagate(double t) noexcept {
@@ -146,6 +151,73 @@ void BallEstimator::carryBounces(const ball::BallState& old, int old_bounces, in
   const bool counted = old.velocity.z() >= 0.0;  // the model's bounce came first
   estimate_.bounces = old_bounces + (counted ? 0 : 1);
   estimate_.robot_bounces = old_robot_bounces + (!counted && now.position.x() > 0.0 ? 1 : 0);
+}
+
+void BallEstimator::adopt(const LearnedBallModel& learned) noexcept {
+  if (settings_.online_drag_rate > 0.0 && learned.drags_learned > 0 &&
+      std::isfinite(learned.drag_kd)) {
+    model_.flight.drag_kd = std::clamp(learned.drag_kd, (1.0 - kMaxDragChange) * configured_drag_,
+                                       (1.0 + kMaxDragChange) * configured_drag_);
+    drags_learned_ = learned.drags_learned;
+  }
+  if (!(settings_.online_bounce_rate > 0.0) || learned.bounces_learned <= 0 ||
+      learned.bounce.kind != configured_bounce_.kind) {
+    return;
+  }
+  const auto near = [](double v, double configured) {
+    return std::isfinite(v)
+               ? std::clamp(v, configured - kMaxBounceChange, configured + kMaxBounceChange)
+               : configured;
+  };
+  ball::TableBounceModel& law = model_.bounce;
+  const ball::TableBounceModel& base = configured_bounce_;
+  for (int axis = 0; axis < 3; ++axis) {
+    law.linear.k[axis] = near(learned.bounce.linear.k[axis], base.linear.k[axis]);
+  }
+  law.spin.restitution =
+      std::min(1.0, near(learned.bounce.spin.restitution, base.spin.restitution));
+  law.spin.friction = std::max(0.0, near(learned.bounce.spin.friction, base.spin.friction));
+  bounces_learned_ = learned.bounces_learned;
+}
+
+void BallEstimator::trackDrag(bool crossed_bounce) noexcept {
+  if (crossed_bounce) {
+    if (drag_.active) learnDrag();
+    drag_ = DragSegment{};  // the flight after it settles again first
+    return;
+  }
+  const ball::BallState& s = estimate_.state;
+  const double speed = s.velocity.norm();
+  if (!(speed > 1.0)) return;  // too slow to see the drag
+  const double vz = s.velocity.z() / speed;
+  if (!drag_.active) {
+    if (++drag_.observations < kDragSettleObservations) return;
+    drag_.active = true;
+    drag_.t0 = drag_.last_t = s.t;
+    drag_.speed0 = drag_.last_speed = speed;
+    drag_.last_vz = vz;
+    return;
+  }
+  const double dt = s.t - drag_.last_t;
+  drag_.speed2_integral += 0.5 * dt * (speed * speed + drag_.last_speed * drag_.last_speed);
+  drag_.vz_integral += 0.5 * dt * (vz + drag_.last_vz);
+  drag_.last_t = s.t;
+  drag_.last_speed = speed;
+  drag_.last_vz = vz;
+}
+
+void BallEstimator::learnDrag() noexcept {
+  if (drag_.last_t - drag_.t0 < kDragMinSpan || !(drag_.speed2_integral > 0.0)) return;
+  // The speed lost between the two ends: -k_D int |v|^2 dt - g int v_z/|v| dt.
+  const double measured =
+      -(drag_.last_speed - drag_.speed0 + model_.flight.gravity * drag_.vz_integral) /
+      drag_.speed2_integral;
+  if (!std::isfinite(measured)) return;
+  double& kd = model_.flight.drag_kd;
+  kd = std::clamp(kd + settings_.online_drag_rate * (measured - kd),
+                  (1.0 - kMaxDragChange) * configured_drag_,
+                  (1.0 + kMaxDragChange) * configured_drag_);
+  ++drags_learned_;
 }
 
 void BallEstimator::learnBounce() noexcept {
@@ -322,6 +394,7 @@ UpdateResult BallEstimator::update(const Observation& obs) noexcept {
   const Eigen::Matrix<double, kStateSize, 3> k = kt.transpose();
   estimate_.covariance = ikh * p * ikh.transpose() + r2 * k * k.transpose();
   ++estimate_.accepted;
+  if (settings_.online_drag_rate > 0.0) trackDrag(bounce_t_ != saved_bounce_t);
   if (settings_.online_bounce_rate > 0.0) {
     if (observations_after_bounce_ >= 0) {
       if (++observations_after_bounce_ == kBounceSideObservations) {

@@ -269,7 +269,9 @@ void Pipeline::plan(const estimation::Observation& obs, Nanos entered, Nanos est
       pathRequest(config_, estimator_.settings().stroke_plane_x,
                   estimator_.settings().prediction_horizon_s, e.robot_bounces));
   if (path.status == PredictionStatus::kPassed && !have_plan_) {
-    skip(SkipReason::no_stroke_point);
+    // Seen past the hitting window (real cameras keep watching): the reason
+    // stays the search's, if it ran, not "no stroke point".
+    if (search_.ballFailure() == OptionFailure::none) skip(SkipReason::no_stroke_point);
     endTrack();
     return;
   }

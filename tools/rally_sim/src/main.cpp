@@ -85,6 +85,10 @@ int run(int argc, char** argv) {
   app.add_flag("--ready-search", ready_search,
                "rank candidate ready postures by the balls the oracle finds feasible from rest "
                "at each alone (uses --oracle-reaction-s), then exit");
+  bool fresh_estimator = false;
+  app.add_flag("--fresh-estimator", fresh_estimator,
+               "every serve starts from ball.yaml's model; by default the estimator carries what "
+               "its online estimation learned from serve to serve, as a motion node's does");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "log the pipeline's state transitions");
   CLI11_PARSE(app, argc, argv);
@@ -151,8 +155,10 @@ int run(int argc, char** argv) {
       return 0;
     }
     std::vector<tt::world::ServeOutcome> outcomes;
+    tt::estimation::LearnedBallModel learned;
     for (std::size_t i = static_cast<std::size_t>(first); i < plan.serves.size(); ++i) {
-      const tt::rally::ServeRun run = sim.play(plan.serves[i]);
+      const tt::rally::ServeRun run = sim.play(plan.serves[i], learned);
+      if (!fresh_estimator || i + 1 == plan.serves.size()) learned = run.learned;
       std::printf("[%3zu/%d] %s\n", i - static_cast<std::size_t>(first) + 1, serves,
                   tt::rally::describe(run).c_str());
       std::fflush(stdout);
@@ -162,6 +168,13 @@ int run(int argc, char** argv) {
     std::printf("\n%s", tt::world::formatSummary(summary).c_str());
     // Skips and the drawn count are of the whole sample (serves 0..first+serves).
     std::printf("%s", tt::world::formatIncoming(plan.stats, summary.reachable).c_str());
+    const tt::ball::TableBounceModel& law = learned.bounce;
+    std::printf(
+        "estimator %s: drag k_D %.4f 1/m (%d flights), table bounce k (%.3f, %.3f, %.3f), "
+        "restitution %.3f (%d bounces)\n",
+        fresh_estimator ? "(fresh each serve) at the last serve" : "learned over the rally",
+        learned.drag_kd, learned.drags_learned, law.linear.k.x(), law.linear.k.y(),
+        law.linear.k.z(), law.spin.restitution, learned.bounces_learned);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tt_rally_sim: %s\n", e.what());
     return 1;

@@ -95,6 +95,11 @@ ServeRun RallySim::play(int index) const {
 }
 
 ServeRun RallySim::play(const world::PlannedServe& planned) const {
+  return play(planned, estimation::LearnedBallModel{});
+}
+
+ServeRun RallySim::play(const world::PlannedServe& planned,
+                        const estimation::LearnedBallModel& learned) const {
   ServeRun run;
   run.serve = planned;
   const int index = planned.index;
@@ -112,6 +117,7 @@ ServeRun RallySim::play(const world::PlannedServe& planned) const {
                                        servo_config.lead_cycles * servo_config.period);
   forward.inner = &source;
   pipeline::Pipeline pipe(pipeline_config_, models_, arm_, mailbox, source, rig.clock());
+  pipe.adoptLearned(learned);
   if (!rig.loop().configure().ok) {
     run.servo_stopped = true;
     run.stop_reason = "servo configuration failed";
@@ -235,6 +241,7 @@ ServeRun RallySim::play(const world::PlannedServe& planned) const {
                              std::string(strike::toString(pipe.plannedPattern()))};
   }
   run.outcome = world::scoreServe(world_, arm_, serve, run.joints, aim);
+  run.learned = pipe.estimator().learned();
   return run;
 }
 

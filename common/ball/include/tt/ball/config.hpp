@@ -37,6 +37,11 @@ struct EstimatorSettings {
   /// linear law's k (or the impulse law's restitution) moves this fraction of
   /// the way to the bounce measured by the track. 0: off (the configured law).
   double online_bounce_rate = 0.0;
+  /// The same for the drag constant: each track's flight before its bounce
+  /// measures k_D from the speed it loses (d|v|/dt = -k_D |v|^2 - g v_z/|v|;
+  /// the Magnus force is normal to v), and k_D moves this fraction of the way
+  /// there, within 30 % of the configured value. 0: off.
+  double online_drag_rate = 0.0;
 };
 
 struct BallConfig {

@@ -50,6 +50,16 @@ struct BallEstimate {
   [[nodiscard]] Nanos stampOf(double t) const noexcept { return epoch + fromSeconds(t); }
 };
 
+/// What the online estimation has learned: carried from one estimator to
+/// another of the same configuration, as a motion node's day of play spans
+/// many tracks (and tools that build a pipeline per ball can carry it too).
+struct LearnedBallModel {
+  ball::TableBounceModel bounce{};
+  int bounces_learned = 0;  ///< 0: nothing learned, adopt() keeps the configured law
+  double drag_kd = 0.0;     ///< 1/m
+  int drags_learned = 0;    ///< 0: adopt() keeps the configured drag
+};
+
 class BallEstimator {
  public:
   BallEstimator(const ball::BallModel& model, const ball::EstimatorSettings& settings);
@@ -76,6 +86,15 @@ class BallEstimator {
   [[nodiscard]] const ball::BallModel& model() const noexcept { return model_; }
   /// Bounces measured by the online bounce estimation so far.
   [[nodiscard]] int bouncesLearned() const noexcept { return bounces_learned_; }
+  /// Flights measured by the online drag estimation so far.
+  [[nodiscard]] int dragsLearned() const noexcept { return drags_learned_; }
+  [[nodiscard]] LearnedBallModel learned() const noexcept {
+    return {model_.bounce, bounces_learned_, model_.flight.drag_kd, drags_learned_};
+  }
+  /// Continues from what another estimator learned: its bounce law and drag,
+  /// kept within the same bounds of the configured ones as the learning
+  /// itself. Takes only what this estimator's settings learn online.
+  void adopt(const LearnedBallModel& learned) noexcept;
   [[nodiscard]] const ball::EstimatorSettings& settings() const noexcept { return settings_; }
 
  private:
@@ -88,6 +107,12 @@ class BallEstimator {
   /// measured, and how far the learned law may leave the configured one.
   static constexpr int kBounceSideObservations = 6;
   static constexpr double kMaxBounceChange = 0.15;
+  /// Online drag: the track's first observations are skipped (the velocity
+  /// is still settling), the measured flight must last this long, and the
+  /// learned k_D stays within this share of the configured one.
+  static constexpr int kDragSettleObservations = 12;
+  static constexpr double kDragMinSpan = 0.15;
+  static constexpr double kMaxDragChange = 0.3;
 
   void startFrom(const Observation& first, const Observation& second) noexcept;
   void propagate(double t) noexcept;
@@ -96,6 +121,8 @@ class BallEstimator {
   void carryBounces(const ball::BallState& old, int old_bounces, int old_robot_bounces,
                     std::uint64_t old_ball_id) noexcept;
   void learnBounce() noexcept;
+  void trackDrag(bool crossed_bounce) noexcept;
+  void learnDrag() noexcept;
 
   ball::BallModel model_;
   ball::EstimatorSettings settings_;
@@ -114,6 +141,18 @@ class BallEstimator {
   int observations_before_bounce_ = 0;
   int observations_after_bounce_ = -1;  // -1: no bounce to measure
   int bounces_learned_ = 0;
+  // Online drag: the filtered speed along the flight since the settled start,
+  // integrals of |v|^2 and v_z/|v| over it (trapezoids between updates).
+  struct DragSegment {
+    int observations = 0;
+    bool active = false;
+    double t0 = 0.0, speed0 = 0.0;
+    double last_t = 0.0, last_speed = 0.0, last_vz = 0.0;
+    double speed2_integral = 0.0, vz_integral = 0.0;
+  };
+  DragSegment drag_{};
+  double configured_drag_ = 0.0;
+  int drags_learned_ = 0;
 };
 
 }  // namespace tt::estimation

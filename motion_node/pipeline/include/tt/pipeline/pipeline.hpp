@@ -123,6 +123,10 @@ class Pipeline {
   /// Motion clock time of the current plan's strike (0 if none).
   [[nodiscard]] Nanos plannedStrikeTime() const noexcept { return plan_strike_; }
   [[nodiscard]] const estimation::BallEstimator& estimator() const noexcept { return estimator_; }
+  /// The estimator continues from what another one learned (BallEstimator::adopt).
+  void adoptLearned(const estimation::LearnedBallModel& learned) noexcept {
+    estimator_.adopt(learned);
+  }
   /// The latest stroke planning result and its diagnostics (why limits failed a plan).
   [[nodiscard]] kinematics::Result lastStrokeResult() const noexcept { return stroke_result_; }
   [[nodiscard]] const kinematics::JointStrokeDiagnostics& lastStrokeDiagnostics() const noexcept {

@@ -51,6 +51,8 @@ struct ServeRun {
   double strike_time_error_s = 0.0;
   /// Pipeline latency: observation in -> plan published, median (s).
   double plan_latency_median_s = 0.0;
+  /// What the estimator had learned at the end (for the next serve).
+  estimation::LearnedBallModel learned;
 };
 
 class RallySim {
@@ -73,6 +75,10 @@ class RallySim {
   /// Plays a planned serve (a real rally ball of world::planIncoming, or a
   /// launcher serve); its index seeds the observation noise.
   ServeRun play(const world::PlannedServe& serve) const;
+  /// The same, the estimator continuing from what an earlier serve learned
+  /// (its ServeRun::learned), as a motion node's estimator does over a day.
+  ServeRun play(const world::PlannedServe& serve,
+                const estimation::LearnedBallModel& learned) const;
 
  private:
   RallySettings settings_;
