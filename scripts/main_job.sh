@@ -20,7 +20,7 @@
 #                        (for RViz, KDL, the browser viewer)
 #
 #   scripts/main_job.sh [--serves N] [--seed S] [--balls FILE | --launcher]
-#                       [--same-physics] [--out DIR] [--netns | --uml]
+#                       [--same-physics] [--out DIR] [--netns [--plaintext] | --uml]
 #                       [--can auto|sim|vcan] [--rt-priority P|none] [--port P]
 #                       [--servo-recovery manual|automatic] [--camera-drop P]
 #                       [--plot-serve I]
@@ -35,7 +35,11 @@
 #                (world_sim serve and score; the world before issue 12)
 # --out DIR      output folder (default out/rally); logs in DIR/logs
 # --netns        vision_node and motion_node in two network namespaces
-#                (scripts/netns_pair.sh; needs root)
+#                (scripts/netns_pair.sh; needs root), as on two hosts: the link
+#                runs TLS 1.3 with mutual certificates (scripts/make_lab_certs.sh
+#                makes a lab CA and the node certificates in DIR/tls, and each
+#                side's link.yaml copy turns TLS on and pins its peer)
+# --plaintext    with --netns: the link without TLS
 # --uml          the whole rally inside user-mode Linux (scripts/uml_run.sh
 #                --realtime, DESIGN.md section 9): vcan0 there, so the drive
 #                emulator runs as its own process on it (implies --can vcan)
@@ -60,6 +64,7 @@ serves=50
 seed=""
 out=out/rally
 netns=0
+plaintext=0
 uml=0
 can_mode=auto
 port=47800
@@ -80,6 +85,7 @@ while [ $# -gt 0 ]; do
     --uml) uml=1; shift ;;
     --same-physics) same_physics=(--same-physics); shift ;;
     --netns) netns=1; shift ;;
+    --plaintext) plaintext=1; shift ;;
     --can) can_mode=${2:?--can needs auto, sim or vcan}; shift 2 ;;
     --port) port=${2:?--port needs a number}; shift 2 ;;
     --plot-serve) plot_serve=${2:?--plot-serve needs a serve index}; shift 2 ;;
@@ -96,6 +102,7 @@ case "$recovery" in manual|automatic) ;; *) echo "main_job: --servo-recovery '$r
 [[ "$port" =~ ^[0-9]+$ ]] && [ "$port" -ge 1 ] && [ "$port" -le 65535 ] ||
   { echo "main_job: --port '$port' is not a port number" >&2; exit 2; }
 case "$can_mode" in auto|sim|vcan) ;; *) echo "main_job: --can '$can_mode': auto, sim or vcan" >&2; exit 2 ;; esac
+[ "$plaintext" = 0 ] || [ "$netns" = 1 ] || { echo "main_job: --plaintext needs --netns (one host runs the link on loopback without TLS)" >&2; exit 2; }
 if [ "$uml" = 1 ]; then
   [ "$netns" = 0 ] || { echo "main_job: --uml and --netns exclude each other" >&2; exit 2; }
   [ "$can_mode" != sim ] || { echo "main_job: --uml runs on vcan0; --can sim contradicts it" >&2; exit 2; }
@@ -209,6 +216,16 @@ if [ "$netns" = 1 ]; then
   sed -i -e "s/^    listen_address: .*/    listen_address: $motion_host/" \
     -e "s|^    allowlist: .*|    allowlist: [10.77.0.1/32]|" "$motion_config/link.yaml"
   sed -i "s/^    host: .*/    host: $motion_host/" "$vision_config/link.yaml"
+  if [ "$plaintext" = 0 ]; then
+    # One lab CA and both node certificates; each side's copy of link.yaml
+    # turns TLS on, names its own certificate and pins the other node's.
+    for side_config in "$motion_config" "$vision_config"; do
+      scripts/make_lab_certs.sh --out "$out/tls" --link-config "$side_config/link.yaml" \
+        >>"$logs/certs.log" 2>&1 ||
+        { cat "$logs/certs.log" >&2; echo "main_job: --netns: scripts/make_lab_certs.sh failed" >&2; exit 1; }
+    done
+    echo "main_job: link TLS 1.3 with mutual certificates (lab CA in $out/tls)"
+  fi
   run_motion=(ip netns exec tt-motion)
   run_vision=(ip netns exec tt-vision)
 fi

@@ -249,3 +249,39 @@ TEST_F(MainJob, ThreeServesEndToEnd) {
     checkFeedbackAndObservations(result_, out_);
   }
 }
+
+// As on two hosts (--netns): vision_node and motion_node in two network
+// namespaces, the link with TLS 1.3 and mutual certificates from a lab CA the
+// job makes (issue 13). Two serves: the point is the link, not the play.
+TEST(MainJobTwoHosts, TheLinkRunsTlsWithPinnedCertificatesBetweenTwoNamespaces) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root for ip netns (uid " << ::geteuid() << ")";
+  if (runCommand("ip netns list").status != 0) GTEST_SKIP() << "no netns support here";
+  const fs::path out =
+      fs::temp_directory_path() / ("tt_main_job_netns_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const CommandResult run = runCommand("TT_BUILD_DIR=" + std::string(TT_BINARY_DIR) + " " +
+                                       (kSource / "scripts/main_job.sh").string() +
+                                       " --netns --serves 2 --seed 7 --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("link TLS 1.3 with mutual certificates"), std::string::npos)
+      << run.output;
+  for (const char* file : {"ca.pem", "motion_node.pem", "vision_node.pem"}) {
+    EXPECT_TRUE(fs::exists(out / "tls" / file)) << file;
+  }
+  const std::string motion_log = slurp(out / "logs" / "motion_node.log");
+  EXPECT_NE(motion_log.find("TLS 1.3, mutual certificates, 1 pinned producers"), std::string::npos)
+      << motion_log;
+  EXPECT_NE(motion_log.find("producer 'vision_node' (10.77.0.1:"), std::string::npos) << motion_log;
+  EXPECT_NE(motion_log.find("TLS 1.3, pinned certificate) ready"), std::string::npos) << motion_log;
+  int rows = 0;
+  std::ifstream outcomes(out / "outcomes.csv");
+  for (std::string line; std::getline(outcomes, line);) ++rows;
+  EXPECT_EQ(rows, 3);  // header and 2 serves, each observed over the TLS link
+  fs::remove_all(out);
+}
+
+TEST(MainJobTwoHosts, PlaintextWithoutNetnsIsAUsageError) {
+  const CommandResult run = runCommand((kSource / "scripts/main_job.sh").string() + " --plaintext");
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("--plaintext needs --netns"), std::string::npos) << run.output;
+}
