@@ -23,8 +23,8 @@ PACKAGES=(
   # the rally viewer's browser test (tools/viewer, tests/viewer)
   chromium
 )
-# npm bundles the rally viewer (tools/viewer; the MCAP export, tools/export_mcap,
-# has not landed): Debian's npm unless node already brought its own.
+# npm bundles the rally viewer (tools/viewer) and installs the MCAP export's
+# writer (tools/export_mcap): Debian's npm unless node already brought its own.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
