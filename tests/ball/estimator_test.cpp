@@ -736,6 +736,29 @@ TEST(BallEstimatorOnlineDrag, LearnsTheDragOfTheDaysBallsWithinItsLimit) {
   EXPECT_NEAR(far.drag_kd, 0.7 * model.flight.drag_kd, 1e-12);
 }
 
+TEST(BallEstimatorOnlineDrag, ATrackKeepsItsDragAndTheNextTrackTakesTheLearnedOne) {
+  const tb::BallConfig c = defaults();
+  tb::BallModel truth = c.model;
+  truth.flight.drag_kd = 0.1212;
+  tb::EstimatorSettings settings = c.estimator;
+  settings.online_drag_rate = 0.5;
+  settings.measurement_sigma_m = 0.001;
+  te::BallEstimator est(c.model, settings);
+  const auto fly = [&](std::uint64_t seed) {
+    const tb::BallState serve = tb::generateServe(truth, c.serve, seed);
+    return tt::testing::observe(tb::sampleTrajectory(truth, serve, 125.0, 1.0), {0.001}, seed);
+  };
+  for (const auto& o : fly(301)) (void)est.update(o.obs);
+  ASSERT_EQ(est.dragsLearned(), 1);
+  EXPECT_LT(est.learned().drag_kd, c.model.flight.drag_kd);       // learned toward 0.1212
+  EXPECT_EQ(est.model().flight.drag_kd, c.model.flight.drag_kd);  // this track kept its own
+  est.reset();
+  const auto next = fly(302);
+  (void)est.update(next[0].obs);
+  (void)est.update(next[1].obs);  // the next track starts
+  EXPECT_EQ(est.model().flight.drag_kd, est.learned().drag_kd);
+}
+
 TEST(BallEstimatorOnlineDrag, AdoptCarriesWhatWasLearnedWithinTheSameBounds) {
   const tb::BallConfig c = defaults();
   tb::EstimatorSettings settings = c.estimator;

@@ -22,7 +22,7 @@ namespace {
 // `tt_rally_sim --serves 30 --same-physics`).
 constexpr int kDocumentedReachable = 28;
 constexpr int kDocumentedReturned = 18;
-constexpr double kDocumentedLandingMedianM = 0.1035;
+constexpr double kDocumentedLandingMedianM = 0.1033;
 constexpr double kDocumentedInterceptMedianM = 0.0124;
 constexpr int kDocumentedCollisions = 0;
 

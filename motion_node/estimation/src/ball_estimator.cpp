@@ -29,7 +29,8 @@ BallEstimator::BallEstimator(const ball::BallModel& model, const ball::Estimator
     : model_(model),
       settings_(settings),
       configured_bounce_(model.bounce),
-      configured_drag_(model.flight.drag_kd) {}
+      configured_drag_(model.flight.drag_kd),
+      learned_drag_(model.flight.drag_kd) {}
 
 void BallEstimator::reset() noexcept {
   estimate_ = BallEstimate{};
@@ -41,6 +42,7 @@ void BallEstimator::reset() noexcept {
 }
 
 void BallEstimator::startFrom(const Observation& first, const Observation& second) noexcept {
+  model_.flight.drag_kd = learned_drag_;  // what earlier tracks learned
   const std::uint64_t restarts = estimate_.restarts;
   estimate_ = BallEstimate{};
   estimate_.restarts = restarts;
@@ -156,8 +158,9 @@ void BallEstimator::carryBounces(const ball::BallState& old, int old_bounces, in
 void BallEstimator::adopt(const LearnedBallModel& learned) noexcept {
   if (settings_.online_drag_rate > 0.0 && learned.drags_learned > 0 &&
       std::isfinite(learned.drag_kd)) {
-    model_.flight.drag_kd = std::clamp(learned.drag_kd, (1.0 - kMaxDragChange) * configured_drag_,
-                                       (1.0 + kMaxDragChange) * configured_drag_);
+    learned_drag_ = std::clamp(learned.drag_kd, (1.0 - kMaxDragChange) * configured_drag_,
+                               (1.0 + kMaxDragChange) * configured_drag_);
+    model_.flight.drag_kd = learned_drag_;
     drags_learned_ = learned.drags_learned;
   }
   if (!(settings_.online_bounce_rate > 0.0) || learned.bounces_learned <= 0 ||
@@ -213,7 +216,10 @@ void BallEstimator::learnDrag() noexcept {
       -(drag_.last_speed - drag_.speed0 + model_.flight.gravity * drag_.vz_integral) /
       drag_.speed2_integral;
   if (!std::isfinite(measured)) return;
-  double& kd = model_.flight.drag_kd;
+  // Learned for the next tracks: this one keeps the drag it started with (on
+  // real flights, one flight's own noisy measurement made its prediction
+  // worse: the MPI held-out 200 ms median went from 6.2 to 7.0 mm).
+  double& kd = learned_drag_;
   kd = std::clamp(kd + settings_.online_drag_rate * (measured - kd),
                   (1.0 - kMaxDragChange) * configured_drag_,
                   (1.0 + kMaxDragChange) * configured_drag_);

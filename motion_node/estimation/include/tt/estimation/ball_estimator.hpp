@@ -82,14 +82,15 @@ class BallEstimator {
   [[nodiscard]] PredictedPath predictPath(const PathRequest& request) const noexcept;
 
   /// The model in use: the configured one, with the bounce law learned so
-  /// far when settings().online_bounce_rate > 0.
+  /// far when settings().online_bounce_rate > 0, and the drag learned by the
+  /// tracks before this one (settings().online_drag_rate > 0).
   [[nodiscard]] const ball::BallModel& model() const noexcept { return model_; }
   /// Bounces measured by the online bounce estimation so far.
   [[nodiscard]] int bouncesLearned() const noexcept { return bounces_learned_; }
   /// Flights measured by the online drag estimation so far.
   [[nodiscard]] int dragsLearned() const noexcept { return drags_learned_; }
   [[nodiscard]] LearnedBallModel learned() const noexcept {
-    return {model_.bounce, bounces_learned_, model_.flight.drag_kd, drags_learned_};
+    return {model_.bounce, bounces_learned_, learned_drag_, drags_learned_};
   }
   /// Continues from what another estimator learned: its bounce law and drag,
   /// kept within the same bounds of the configured ones as the learning
@@ -152,6 +153,7 @@ class BallEstimator {
   };
   DragSegment drag_{};
   double configured_drag_ = 0.0;
+  double learned_drag_ = 0.0;  ///< taken into the model at the next track's start
   int drags_learned_ = 0;
 };
 
