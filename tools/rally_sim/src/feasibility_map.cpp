@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <stdexcept>
 
@@ -39,14 +40,17 @@ Matrix3 faceAlong(const Vector3& n) {
   return r;
 }
 
-// Some pose facing the opponent (normal within 70 deg of -x, either rubber)
-// puts the face centre at p inside the limits and clear of the obstacles.
-bool reachableFacing(const kinematics::ArmModel& arm, const Vector3& p,
-                     kinematics::ArmAngleSolution& ik, kinematics::KinematicsData& fk) {
+// Calls visit(q, branch) for the joint vectors inside the limits that put
+// the face centre at p facing the opponent: face normals on cones of the
+// given tilts around -x (6 around each non-zero tilt), 12 rolls about the
+// normal, every IK branch and `psi_samples` arm angles per feasible
+// interval. Stops when visit returns true; returns whether one did.
+template <typename Visit>
+bool forEachFacingPosture(const kinematics::ArmModel& arm, const Vector3& p,
+                          std::initializer_list<double> tilts, int psi_samples,
+                          kinematics::ArmAngleSolution& ik, Visit&& visit) {
   constexpr int kRolls = 12;
-  constexpr int kPsi = 6;
-  // Normals on cones of 0, 35 and 70 degrees around -x.
-  for (const double tilt : {0.0, 0.61, 1.22}) {
+  for (const double tilt : tilts) {
     const int around = tilt == 0.0 ? 1 : 6;
     for (int a = 0; a < around; ++a) {
       const double phi = 2.0 * M_PI * a / around;
@@ -63,13 +67,11 @@ bool reachableFacing(const kinematics::ArmModel& arm, const Vector3& p,
           const auto& branch = ik.branches[static_cast<std::size_t>(b)];
           for (int k = 0; k < branch.interval_count; ++k) {
             const auto& iv = branch.intervals[static_cast<std::size_t>(k)];
-            for (int s = 0; s < kPsi; ++s) {
+            for (int s = 0; s < psi_samples; ++s) {
               kinematics::JointVector q;
-              kinematics::armAngleJoints(arm, ik, b,
-                                         iv.lower + (iv.upper - iv.lower) * (s + 0.5) / kPsi, q);
-              if (!arm.withinLimits(q, 1e-9)) continue;
-              kinematics::forwardKinematics(arm, q, fk);
-              if (!kinematics::checkCollision(arm, fk, 0.0).collides) return true;
+              kinematics::armAngleJoints(
+                  arm, ik, b, iv.lower + (iv.upper - iv.lower) * (s + 0.5) / psi_samples, q);
+              if (arm.withinLimits(q, 1e-9) && visit(q, b)) return true;
             }
           }
         }
@@ -77,6 +79,17 @@ bool reachableFacing(const kinematics::ArmModel& arm, const Vector3& p,
     }
   }
   return false;
+}
+
+// Some pose facing the opponent (normal within 70 deg of -x, either rubber)
+// puts the face centre at p inside the limits and clear of the obstacles.
+bool reachableFacing(const kinematics::ArmModel& arm, const Vector3& p,
+                     kinematics::ArmAngleSolution& ik, kinematics::KinematicsData& fk) {
+  return forEachFacingPosture(arm, p, {0.0, 0.61, 1.22}, 6, ik,
+                              [&](const kinematics::JointVector& q, int /*branch*/) {
+                                kinematics::forwardKinematics(arm, q, fk);
+                                return !kinematics::checkCollision(arm, fk, 0.0).collides;
+                              });
 }
 
 // Row-major index of cell (r, c) (rows and columns are small and non-negative).
@@ -410,46 +423,22 @@ std::vector<ReadyCandidate> searchReadyPostures(const RallySim& sim,
   for (const Vector3& p : settings.racket_positions) {
     std::array<ReadyCandidate, kinematics::kArmAngleBranches> per_branch{};
     for (auto& c : per_branch) c.limit_distance = -1.0;
-    for (const double tilt : {0.0, 0.61}) {
-      const int around = tilt == 0.0 ? 1 : 6;
-      for (int a = 0; a < around; ++a) {
-        const double phi = 2.0 * M_PI * a / around;
-        const Vector3 n(-std::cos(tilt), std::sin(tilt) * std::cos(phi),
-                        std::sin(tilt) * std::sin(phi));
-        for (int roll = 0; roll < 12; ++roll) {
-          kinematics::Transform pose = kinematics::Transform::Identity();
-          pose.linear() =
-              faceAlong(n) *
-              Eigen::AngleAxisd(2.0 * M_PI * roll / 12, Vector3::UnitZ()).toRotationMatrix();
-          pose.translation() = p;
-          if (kinematics::solveArmAngleIk(arm, pose, ik) != kinematics::Result::Ok) continue;
-          for (int b = 0; b < kinematics::kArmAngleBranches; ++b) {
-            const auto& branch = ik.branches[static_cast<std::size_t>(b)];
-            for (int k = 0; k < branch.interval_count; ++k) {
-              const auto& iv = branch.intervals[static_cast<std::size_t>(k)];
-              for (int s = 0; s < 8; ++s) {
-                kinematics::JointVector q;
-                kinematics::armAngleJoints(arm, ik, b,
-                                           iv.lower + (iv.upper - iv.lower) * (s + 0.5) / 8, q);
-                if (!arm.withinLimits(q, 1e-9)) continue;
-                double closest = 1.0;
-                for (int i = 0; i < kinematics::kJointCount; ++i) {
-                  closest = std::min(closest, std::min(q(i) - lim.lower(i), lim.upper(i) - q(i)) /
-                                                  (lim.upper(i) - lim.lower(i)));
-                }
-                ReadyCandidate& best = per_branch[static_cast<std::size_t>(b)];
-                if (closest <= best.limit_distance) continue;
-                kinematics::forwardKinematics(arm, q, fk);
-                if (kinematics::checkCollision(arm, fk, margin).collides) continue;
-                best.racket = p;
-                best.joints = q;
-                best.limit_distance = closest;
-              }
-            }
+    (void)forEachFacingPosture(
+        arm, p, {0.0, 0.61}, 8, ik, [&](const kinematics::JointVector& q, int b) {
+          double closest = 1.0;
+          for (int i = 0; i < kinematics::kJointCount; ++i) {
+            closest = std::min(closest, std::min(q(i) - lim.lower(i), lim.upper(i) - q(i)) /
+                                            (lim.upper(i) - lim.lower(i)));
           }
-        }
-      }
-    }
+          ReadyCandidate& best = per_branch[static_cast<std::size_t>(b)];
+          if (closest <= best.limit_distance) return false;
+          kinematics::forwardKinematics(arm, q, fk);
+          if (kinematics::checkCollision(arm, fk, margin).collides) return false;
+          best.racket = p;
+          best.joints = q;
+          best.limit_distance = closest;
+          return false;  // every posture is a candidate
+        });
     for (const auto& c : per_branch) {
       if (c.limit_distance >= 0.0) candidates.push_back(c);
     }
