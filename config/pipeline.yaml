@@ -58,9 +58,9 @@ pipeline:
   # postures, each alone, ranked by the balls a perfectly predicted stroke
   # can play from rest there: 44 of 100; robot.yaml's forehand ready 22,
   # the session-5 backhand posture 41). Closed loop on other balls
-  # (`tt_rally_sim --serves 100 --seed 20261213`): 57 of 99 reachable
-  # returned, where the forehand ready (with the backhand as second) returned
-  # 33 and the backhand as first 52. Two postures, forehand [1.034, -0.2248,
+  # (`tt_rally_sim --serves 100 --seed 20261213`, with session 6's ball
+  # model): 57 of 99 reachable returned, where the forehand ready (with the
+  # backhand as second) returned 33 and the backhand as first 52. Two postures, forehand [1.034, -0.2248,
   # 1.108, 1.329, 0.9405, 1.123, 0.5444] and backhand [-1.4772, 0.4554,
   # 0.4903, 1.4221, -0.7472, -0.8342, -0.5975], leave the arm on the side of
   # its last stroke, where the next ball is often out of reach in time.
