@@ -64,7 +64,11 @@ def expected_skips(data_dir):
         (r"^(UmlRun|DriveEmulatorOnVcan|ServoOnVcan)\.", "no user-mode Linux with vcan",
          uml_missing()),
         (r"^Compose\.", "no docker-compose", not have("docker-compose")),
-        (r"^(TwoHosts|TwoHostsNames|TwoHostLink)\.", "no root or no ip netns", no_netns),
+        (r"^ComposeUml\.", "no user-mode Linux with vcan, or neither docker-compose nor python3-yaml",
+         uml_missing() or not (have("docker-compose") or succeeds(["python3", "-c", "import yaml"]))),
+        (r"^HostileClients\.", "no root, no ip netns or no openssl", no_netns or not have("openssl")),
+        (r"^(TwoHosts|TwoHostsNames|TwoHostLink|MainJobTwoHosts)\.", "no root or no ip netns",
+         no_netns),
         (r"^RuntimePackages\.", "no dpkg or ldd", not (have("dpkg") and have("ldd"))),
     ]
 

@@ -24,14 +24,21 @@ bool haveData() {
   return std::filesystem::exists(kDataDir + "/no_spin_robot_simple.csv");
 }
 
+// The shipped ball.yaml with the fit tools' default --bounce linear (the
+// shipped law is the spin law; these fits and their goals are the linear one's).
+tt::ball::BallConfig fitStartConfig() {
+  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
+  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;
+  return cfg;
+}
+
 }  // namespace
 
 TEST(RealData, ModelFitResidualsAreSmall) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
-  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
+  const auto cfg = fitStartConfig();
   const auto flights = tf::loadMpiDataset(kDataDir);
   ASSERT_EQ(flights.size(), 88U);
   std::vector<const tf::Flight*> fit_set;
@@ -57,8 +64,7 @@ TEST(RealData, HeldOutPredictionMeetsTheGoals) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
-  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
+  const auto cfg = fitStartConfig();
   const auto flights = tf::loadMpiDataset(kDataDir);
   std::vector<const tf::Flight*> fit_set;
   std::vector<tf::EvalCase> cases;
@@ -114,8 +120,7 @@ TEST(RealData, ModelFromFileMatchesTheFitAndBeatsTheMpiFormulation) {
   if (!haveData()) {
     GTEST_SKIP() << "real ball data not found at " << kDataDir;
   }
-  auto cfg = tt::ball::loadBallConfig(std::string(TT_CONFIG_DIR) + "/ball.yaml");
-  cfg.model.bounce.kind = tt::ball::BounceKind::kLinear;  // the fit tools' default --bounce
+  const auto cfg = fitStartConfig();
   const auto flights = tf::loadMpiDataset(kDataDir);
   std::vector<const tf::Flight*> fit_set;
   std::vector<const tf::Flight*> held_out;

@@ -15,6 +15,7 @@
 #include "tt/link/producer.hpp"
 #include "tt/v1/link.pb.h"
 #include "tt/wire/clock_sync.hpp"
+#include "wait_for.hpp"
 
 namespace {
 
@@ -46,15 +47,7 @@ class JitterClock final : public tt::Clock {
   mutable std::mt19937_64 rng_;
 };
 
-template <typename Pred>
-bool waitFor(Pred pred, double seconds = 5.0) {
-  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
-  while (!pred()) {
-    if (tt::monotonicNow() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using tt::testing::waitFor;
 
 ConsumerConfig consumerConfig() {
   ConsumerConfig c;

@@ -18,21 +18,12 @@
 #include <vector>
 
 #include "tt/core/time.hpp"
+#include "wait_for.hpp"
 
 namespace tt::testing {
 
 inline bool runQuiet(const std::string& cmd) {
   return std::system((cmd + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-template <typename Pred>
-bool waitFor(Pred pred, double seconds = 10.0) {
-  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
-  while (!pred()) {
-    if (tt::monotonicNow() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
 }
 
 /// Namespace `ns_a` holds `addr_a`, `ns_b` every address of `addrs_b` (all

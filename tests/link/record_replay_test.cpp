@@ -13,6 +13,7 @@
 #include "tt/link/replay.hpp"
 #include "tt/link/track_file.hpp"
 #include "tt/motion_app/motion_node.hpp"
+#include "wait_for.hpp"
 
 namespace {
 
@@ -24,15 +25,7 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
-template <typename Pred>
-bool waitFor(Pred pred, double seconds = 5.0) {
-  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
-  while (!pred()) {
-    if (tt::monotonicNow() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using tt::testing::waitFor;
 
 /// A MotionNode recording to `path` on its own thread, on an ephemeral port.
 class RecordingNode {

@@ -14,20 +14,13 @@
 #include "tt/link/consumer.hpp"
 #include "tt/link/producer.hpp"
 #include "tt/testing/alloc_counter.hpp"
+#include "wait_for.hpp"
 
 namespace {
 
 using tt::Nanos;
 
-template <typename Pred>
-bool waitFor(Pred pred, double seconds = 10.0) {
-  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
-  while (!pred()) {
-    if (tt::monotonicNow() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using tt::testing::waitFor;
 
 TEST(LinkTlsAllocation, EncryptedPublishAndDeliverAllocateNothingPerMessage) {
   tt::testing::LabCerts certs("alloc");

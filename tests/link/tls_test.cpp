@@ -14,6 +14,7 @@
 #include "tt/link/consumer.hpp"
 #include "tt/link/link_config.hpp"
 #include "tt/link/producer.hpp"
+#include "wait_for.hpp"
 
 namespace {
 
@@ -25,15 +26,7 @@ using tt::link::Producer;
 using tt::link::ProducerConfig;
 using tt::testing::LabCerts;
 
-template <typename Pred>
-bool waitFor(Pred pred, double seconds = 5.0) {
-  const Nanos until = tt::monotonicNow() + tt::fromSeconds(seconds);
-  while (!pred()) {
-    if (tt::monotonicNow() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using tt::testing::waitFor;
 
 ConsumerConfig consumerConfig(const LabCerts& certs) {
   ConsumerConfig c;

@@ -137,6 +137,12 @@ void TlsEngine::onSecret(bool client, const std::uint8_t* secret, std::size_t si
 }
 
 TlsStatus TlsEngine::start() noexcept {
+  return stepHandshake();
+}
+
+// One step of the handshake with what the network BIO holds: done, waiting
+// for the peer, or failed.
+TlsStatus TlsEngine::stepHandshake() noexcept {
   ERR_clear_error();
   const int r = SSL_do_handshake(ssl_);
   if (r == 1) return finishHandshake();
@@ -192,12 +198,7 @@ TlsStatus TlsEngine::receive(std::span<const std::uint8_t> cipher, std::span<std
     const int n = BIO_write(network_, cipher.data(), clampInt(cipher.size()));
     if (n > 0) consumed = static_cast<std::size_t>(n);
   }
-  ERR_clear_error();
-  const int r = SSL_do_handshake(ssl_);
-  if (r == 1) return finishHandshake();
-  const int e = SSL_get_error(ssl_, r);
-  if (e == SSL_ERROR_WANT_READ || e == SSL_ERROR_WANT_WRITE) return TlsStatus::kOk;
-  return fail(e, r);
+  return stepHandshake();
 }
 
 void TlsEngine::nonce(const std::array<std::uint8_t, 12>& iv, std::uint64_t sequence,

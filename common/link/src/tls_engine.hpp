@@ -78,6 +78,7 @@ class TlsEngine {
  private:
   TlsStatus fail(int ssl_error, int ret) noexcept;
   TlsStatus failWith(const char* why) noexcept;
+  TlsStatus stepHandshake() noexcept;
   TlsStatus finishHandshake() noexcept;
   TlsStatus openRecords(std::span<std::uint8_t> plain, std::size_t& produced) noexcept;
   void nonce(const std::array<std::uint8_t, 12>& iv, std::uint64_t sequence,
